@@ -4,9 +4,15 @@
 //!   linearly spaced points 0.5–100 Hz on the calling thread (throughput in points/s).
 //! * `frf/sweep_all_threads`: `FrfEngine::sweep` over the same points on rayon's global pool.
 //! * `frf/sweep_1thread_pool`: the same sweep inside a 1-thread rayon pool.
+//! * `frf/sweep_into_1thread_pool`: `FrfEngine::sweep_into` (caller-owned flat buffer) in a
+//!   1-thread pool: the lockstep path without the `Vec<Vec<_>>` of `sweep`.
 //! * `kernel/solve_complex_6x6`: `linalg::solve_complex_in_place` on a fixed 6×6 complex
 //!   matrix (Z at 10 Hz), including the 36 + 6 element copy that restores the inputs;
 //!   `kernel/copy_only_6x6` times that copy alone.
+//! * `kernel/lockstep_6x6`: `linalg::LockstepKernel6`, 16 systems (Z at 10.0–11.5 Hz) loaded
+//!   from lane layout and solved in SIMD lockstep; throughput in systems/s.
+//! * `peak/fma_zmm`: independent AVX-512 fused multiply-adds, to measure the machine's
+//!   floating-point bound in the same run (throughput in flops/s).
 //!
 //! `benches/compare_frf.sh` runs this and the numpy version side by side.
 
@@ -18,7 +24,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughpu
 use nalgebra::Complex;
 
 use shake::analysis::frf::FrfEngine;
-use shake::linalg::solve_complex_in_place;
+use shake::linalg::{solve_complex_in_place, LockstepKernel6};
 use shake::study::Study;
 
 const POINTS: usize = 10_000;
@@ -116,6 +122,17 @@ fn bench_frf(c: &mut Criterion) {
     g.bench_function("sweep_1thread_pool", |b| {
         b.iter(|| pool1.install(|| black_box(engine.sweep(black_box(&freqs)).expect("sweep"))))
     });
+    g.bench_function("sweep_into_1thread_pool", |b| {
+        let mut out = vec![Complex::new(0.0, 0.0); POINTS * engine.output_count()];
+        b.iter(|| {
+            pool1.install(|| {
+                engine
+                    .sweep_into(black_box(&freqs), &mut out)
+                    .expect("sweep_into")
+            });
+            black_box(out[0])
+        })
+    });
     g.finish();
 
     let (a0, b0) = dynamic_stiffness(&study, KERNEL_HZ);
@@ -143,6 +160,26 @@ fn bench_frf(c: &mut Criterion) {
             black_box((&mut a, &mut x));
         })
     });
+    {
+        let systems: Vec<_> = (0..16)
+            .map(|l| dynamic_stiffness(&study, KERNEL_HZ + 0.1 * l as f64))
+            .collect();
+        let a: Vec<_> = systems.iter().map(|s| s.0.clone()).collect();
+        let b: Vec<_> = systems.iter().map(|s| s.1.clone()).collect();
+        let kernel = LockstepKernel6::new(&a, &b);
+        // The lanes solve what the one-point solve does.
+        let mut expect = Complex::new(0.0, 0.0);
+        for (mut a, mut b) in systems {
+            assert!(solve_complex_in_place(6, &mut a, &mut b));
+            expect += b[0];
+        }
+        assert_eq!(kernel.solve(), Some(expect), "lockstep kernel differs");
+        g.throughput(Throughput::Elements(kernel.width() as u64));
+        g.bench_function("lockstep_6x6", |bch| {
+            bch.iter(|| black_box(black_box(&kernel).solve()))
+        });
+        g.throughput(Throughput::Elements(1));
+    }
     // Same solve through iter_batched, as a cross-check that the copy does not dominate.
     g.bench_function("solve_complex_6x6_batched", |bch| {
         bch.iter_batched_ref(
@@ -152,6 +189,37 @@ fn bench_frf(c: &mut Criterion) {
         )
     });
     g.finish();
+}
+
+/// Chains of independent AVX-512 fused multiply-adds: 16 accumulators (more than the
+/// FMA latency × ports in flight), `reps` rounds; 16 · 8 · 2 · reps flops.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn fma_chains(seed: f64, reps: usize) -> f64 {
+    use std::arch::x86_64::*;
+    let x = _mm512_set1_pd(1.0 + 1e-12);
+    let y = _mm512_set1_pd(-1e-12);
+    let mut acc = [_mm512_set1_pd(seed); 16];
+    for _ in 0..reps {
+        for a in acc.iter_mut() {
+            *a = _mm512_fmadd_pd(*a, x, y);
+        }
+    }
+    acc.iter().map(|&a| _mm512_reduce_add_pd(a)).sum()
+}
+
+fn bench_peak(c: &mut Criterion) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        const REPS: usize = 10_000;
+        let mut g = c.benchmark_group("peak");
+        g.throughput(Throughput::Elements((16 * 8 * 2 * REPS) as u64));
+        g.bench_function("fma_zmm", |b| {
+            // SAFETY: the CPU has AVX-512F.
+            b.iter(|| black_box(unsafe { fma_chains(black_box(1.0), REPS) }))
+        });
+        g.finish();
+    }
 }
 
 fn config() -> Criterion {
@@ -164,6 +232,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = bench_frf
+    targets = bench_frf, bench_peak
 }
 criterion_main!(benches);

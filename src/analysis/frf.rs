@@ -2,10 +2,15 @@
 //! output's response per unit force, (iω)^p · cᵀx / P (p = 2: the thesis's 'transfer mobility',
 //! acceleration / force at the tyre, §3.7.7).
 
+use std::mem::MaybeUninit;
+
 use nalgebra::{Complex, DVector};
 use rayon::prelude::*;
 
-use crate::linalg::{as_fixed, solve_complex_in_place, solve_rows};
+use crate::linalg::lanes::{solve_lockstep, Cx, Lanes, MAX_WIDTH};
+#[cfg(target_arch = "x86_64")]
+use crate::linalg::lanes::{Avx2, Avx512, Pair};
+use crate::linalg::solve_complex_in_place;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Probe};
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
@@ -52,6 +57,64 @@ fn rows<const N: usize>(m: &[f64]) -> &[[f64; N]; N] {
     rows.try_into().expect("n×n matrix")
 }
 
+/// ω = 2π f, rad/s.
+#[inline(always)]
+fn omega(f_hz: f64) -> f64 {
+    2.0 * std::f64::consts::PI * f_hz
+}
+
+/// Z_ij = (K_ij − ω² M_ij) + i (ω C_ij + H_ij), each part one fused multiply-add.
+#[inline(always)]
+fn dynamic_stiffness<L: Lanes>(w: L, w2: L, k: f64, m: f64, c: L, h: f64) -> Cx<L> {
+    Cx {
+        re: w2.neg_mul_add(L::splat(m), L::splat(k)),
+        im: w.mul_add(c, L::splat(h)),
+    }
+}
+
+/// One output from the displacements x: (iω)^order · Σ c_i x_i (zero c_i skipped).
+#[inline(always)]
+fn project<L: Lanes>(c: &[f64], order: u8, w: L, x: impl Fn(usize) -> Cx<L>) -> Cx<L> {
+    let mut y = Cx {
+        re: L::splat(0.0),
+        im: L::splat(0.0),
+    };
+    for (i, &ci) in c.iter().enumerate() {
+        if ci != 0.0 {
+            let (ci, xi) = (L::splat(ci), x(i));
+            y = Cx {
+                re: ci.mul_add(xi.re, y.re),
+                im: ci.mul_add(xi.im, y.im),
+            };
+        }
+    }
+    // iω (a + ib) = −ωb + iωa, once per order.
+    for _ in 0..order {
+        y = Cx {
+            re: w.mul(y.im).neg(),
+            im: w.mul(y.re),
+        };
+    }
+    y
+}
+
+/// Dispatch on the model size for the sizes solved unrolled, `None` above 8.
+macro_rules! sized {
+    ($n:expr, $N:ident => $e:expr) => {
+        match $n {
+            1 => { const $N: usize = 1; Some($e) }
+            2 => { const $N: usize = 2; Some($e) }
+            3 => { const $N: usize = 3; Some($e) }
+            4 => { const $N: usize = 4; Some($e) }
+            5 => { const $N: usize = 5; Some($e) }
+            6 => { const $N: usize = 6; Some($e) }
+            7 => { const $N: usize = 7; Some($e) }
+            8 => { const $N: usize = 8; Some($e) }
+            _ => None,
+        }
+    };
+}
+
 impl FrfEngine {
     /// Prepare the response of `probes` to a unit force at the load point, under `case`.
     pub fn new(
@@ -63,7 +126,7 @@ impl FrfEngine {
     ) -> FrfEngine {
         let damping = model.case_damping(case);
         // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
-        // the band lookup in `displacements` picks exactly the matrix `at` would.
+        // the band lookup in `band` picks exactly the matrix `at` would.
         let damping_rows = std::iter::once(f64::NEG_INFINITY)
             .chain(damping.switching_frequencies().iter().copied())
             .map(|f| row_major(damping.at(f)))
@@ -109,16 +172,14 @@ impl FrfEngine {
         }
     }
 
-    /// Row-major C(ω) at `f_hz` (the band `CaseDamping::at` selects).
-    #[inline]
-    fn damping_at(&self, f_hz: f64) -> &[f64] {
-        let regime = self
-            .damping
+    /// Index into `damping_rows` of the band `CaseDamping::at(f_hz)` selects.
+    #[inline(always)]
+    fn band(&self, f_hz: f64) -> usize {
+        self.damping
             .switching_frequencies()
             .iter()
             .take_while(|&&e| e <= f_hz)
-            .count();
-        &self.damping_rows[regime]
+            .count()
     }
 
     /// Displacements per unit force at `f_hz`, left in `ws` and returned.
@@ -127,59 +188,118 @@ impl FrfEngine {
         f_hz: f64,
         ws: &'w mut Workspace,
     ) -> Result<&'w [Complex<f64>], SingularAt> {
-        let w = 2.0 * std::f64::consts::PI * f_hz;
-        let w2 = w * w;
-        let c = self.damping_at(f_hz);
-        let solved = match self.n {
-            1 => self.solve_fixed::<1>(w, w2, c, ws),
-            2 => self.solve_fixed::<2>(w, w2, c, ws),
-            3 => self.solve_fixed::<3>(w, w2, c, ws),
-            4 => self.solve_fixed::<4>(w, w2, c, ws),
-            5 => self.solve_fixed::<5>(w, w2, c, ws),
-            6 => self.solve_fixed::<6>(w, w2, c, ws),
-            7 => self.solve_fixed::<7>(w, w2, c, ws),
-            8 => self.solve_fixed::<8>(w, w2, c, ws),
-            _ => self.solve_dynamic(w, w2, c, ws),
-        };
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA.
+            return unsafe { self.displacements_fma(f_hz, ws) };
+        }
+        self.displacements_any(f_hz, ws)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn displacements_fma<'w>(
+        &self,
+        f_hz: f64,
+        ws: &'w mut Workspace,
+    ) -> Result<&'w [Complex<f64>], SingularAt> {
+        self.displacements_any(f_hz, ws)
+    }
+
+    #[inline(always)]
+    fn displacements_any<'w>(
+        &self,
+        f_hz: f64,
+        ws: &'w mut Workspace,
+    ) -> Result<&'w [Complex<f64>], SingularAt> {
+        let solved = sized!(self.n, N => self.solve_point::<N>(f_hz, ws))
+            .unwrap_or_else(|| self.solve_dynamic(f_hz, ws));
         if !solved {
             return Err(SingularAt { frequency_hz: f_hz });
         }
         Ok(&ws.x)
     }
 
-    /// Assemble Z = K − ω²M + i(ωC + H) and the load into `ws` and solve, for n = N known at
-    /// compile time (unrolled, no bounds checks). Same arithmetic as [`Self::solve_dynamic`].
+    /// One point, n = N, through the one-lane lockstep solve; x into `ws.x`.
     #[inline(always)]
-    fn solve_fixed<const N: usize>(&self, w: f64, w2: f64, c: &[f64], ws: &mut Workspace) -> bool {
-        let (a, x) = as_fixed::<N>(&mut ws.a, &mut ws.x);
-        let k = rows::<N>(&self.stiffness);
-        let m = rows::<N>(&self.mass);
-        let h = rows::<N>(&self.hysteretic);
-        let c = rows::<N>(c);
-        let load: &[f64; N] = self.load[..N].try_into().expect("length-n load");
-        for i in 0..N {
-            for j in 0..N {
-                a[i][j] = Complex::new(k[i][j] - w2 * m[i][j], w * c[i][j] + h[i][j]);
-            }
-            x[i] = Complex::new(load[i], 0.0);
+    fn solve_point<const N: usize>(&self, f_hz: f64, ws: &mut Workspace) -> bool {
+        let Some((_, x)) = self.solve_lanes::<f64, N>(&[f_hz]) else {
+            return false;
+        };
+        for (xi, v) in ws.x.iter_mut().zip(x) {
+            *xi = v.into();
         }
-        solve_rows(a, x)
+        true
     }
 
-    /// Assemble and solve for any n.
-    fn solve_dynamic(&self, w: f64, w2: f64, c: &[f64], ws: &mut Workspace) -> bool {
+    /// Assemble into `ws` and solve, any n.
+    fn solve_dynamic(&self, f_hz: f64, ws: &mut Workspace) -> bool {
         let n = self.n;
+        let w = omega(f_hz);
+        let w2 = w * w;
+        let c = &self.damping_rows[self.band(f_hz)];
         for i in 0..n {
             for j in 0..n {
                 let k = i * n + j;
-                ws.a[k] = Complex::new(
-                    self.stiffness[k] - w2 * self.mass[k],
-                    w * c[k] + self.hysteretic[k],
-                );
+                ws.a[k] = dynamic_stiffness(
+                    w,
+                    w2,
+                    self.stiffness[k],
+                    self.mass[k],
+                    c[k],
+                    self.hysteretic[k],
+                )
+                .into();
             }
             ws.x[i] = Complex::new(self.load[i], 0.0);
         }
         solve_complex_in_place(n, &mut ws.a, &mut ws.x)
+    }
+
+    /// Z and the load for the `L::WIDTH` points `fs`, one per lane, solved in lockstep;
+    /// ω per lane and the displacements, or `None` at a zero pivot in any lane.
+    #[inline(always)]
+    fn solve_lanes<L: Lanes, const N: usize>(&self, fs: &[f64]) -> Option<(L, [Cx<L>; N])> {
+        let k = rows::<N>(&self.stiffness);
+        let m = rows::<N>(&self.mass);
+        let h = rows::<N>(&self.hysteretic);
+        let w = L::from_fn(|l| omega(fs[l]));
+        let w2 = w.mul(w);
+        let mut bands = [0usize; MAX_WIDTH];
+        for (b, &f) in bands.iter_mut().zip(&fs[..L::WIDTH]) {
+            *b = self.band(f);
+        }
+        // Usually every lane is in the same damping band: broadcast rather than gather.
+        let same_band = bands[..L::WIDTH].iter().all(|&b| b == bands[0]);
+        let c0 = rows::<N>(&self.damping_rows[bands[0]]);
+        // Every element is written below, so no zero fill first (a 9 KB memset per group of
+        // 16 at six DOFs). Loops, not `array::from_fn`: a closure is compiled without the
+        // caller's SIMD features and its intrinsics would not inline.
+        let mut a = [[const { MaybeUninit::<Cx<L>>::uninit() }; N]; N];
+        let mut x = [const { MaybeUninit::<Cx<L>>::uninit() }; N];
+        for i in 0..N {
+            for j in 0..N {
+                let cij = if same_band {
+                    L::splat(c0[i][j])
+                } else {
+                    L::from_fn(|l| self.damping_rows[bands[l]][i * N + j])
+                };
+                a[i][j].write(dynamic_stiffness(w, w2, k[i][j], m[i][j], cij, h[i][j]));
+            }
+            x[i].write(Cx {
+                re: L::splat(self.load[i]),
+                im: L::splat(0.0),
+            });
+        }
+        // SAFETY: every element of `a` and `x` was written above, and an array of
+        // `MaybeUninit<T>` has the layout of the array of `T`.
+        let (a, x) = unsafe {
+            (
+                &mut *(&raw mut a).cast::<[[Cx<L>; N]; N]>(),
+                &mut *(&raw mut x).cast::<[Cx<L>; N]>(),
+            )
+        };
+        solve_lockstep(a, x).then_some((w, *x))
     }
 
     /// Every output's complex response per unit force at `f_hz`, written into `out`.
@@ -189,20 +309,36 @@ impl FrfEngine {
         ws: &mut Workspace,
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
-        let iw = Complex::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
-        // (iω)^p for the orders outputs use (0, 1, 2), computed once per point.
-        let powers = [iw.powu(0), iw.powu(1), iw.powu(2)];
-        let x = self.displacements(f_hz, ws)?;
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA.
+            return unsafe { self.outputs_into_fma(f_hz, ws, out) };
+        }
+        self.outputs_into_any(f_hz, ws, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn outputs_into_fma(
+        &self,
+        f_hz: f64,
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        self.outputs_into_any(f_hz, ws, out)
+    }
+
+    #[inline(always)]
+    fn outputs_into_any(
+        &self,
+        f_hz: f64,
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let x = self.displacements_any(f_hz, ws)?;
+        let w = omega(f_hz);
         for (o, (c, order)) in out.iter_mut().zip(&self.probes) {
-            let mut y = Complex::new(0.0, 0.0);
-            for (ci, xi) in c.iter().zip(x) {
-                y += xi * *ci;
-            }
-            let p = match powers.get(usize::from(*order)) {
-                Some(&p) => p,
-                None => iw.powu(u32::from(*order)),
-            };
-            *o = y * p;
+            *o = project(c, *order, w, |i| x[i].into()).into();
         }
         Ok(())
     }
@@ -214,408 +350,227 @@ impl FrfEngine {
         index: usize,
         ws: &mut Workspace,
     ) -> Result<Complex<f64>, SingularAt> {
-        let iw = Complex::new(0.0, 2.0 * std::f64::consts::PI * f_hz);
-        let x = self.displacements(f_hz, ws)?;
-        let (c, order) = &self.probes[index];
-        let mut y = Complex::new(0.0, 0.0);
-        for (ci, xi) in c.iter().zip(x) {
-            y += xi * *ci;
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA.
+            return unsafe { self.output_fma(f_hz, index, ws) };
         }
-        Ok(y * iw.powu(u32::from(*order)))
+        self.output_any(f_hz, index, ws)
     }
 
-    /// All outputs at all `frequencies`: `result[point][output]`. Points are independent, so
-    /// the sweep splits across rayon's threads in chunks and gives the same numbers on any
-    /// thread count.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn output_fma(
+        &self,
+        f_hz: f64,
+        index: usize,
+        ws: &mut Workspace,
+    ) -> Result<Complex<f64>, SingularAt> {
+        self.output_any(f_hz, index, ws)
+    }
+
+    #[inline(always)]
+    fn output_any(
+        &self,
+        f_hz: f64,
+        index: usize,
+        ws: &mut Workspace,
+    ) -> Result<Complex<f64>, SingularAt> {
+        let x = self.displacements_any(f_hz, ws)?;
+        let (c, order) = &self.probes[index];
+        Ok(project(c, *order, omega(f_hz), |i| x[i].into()).into())
+    }
+
+    /// All outputs at all `frequencies`: `result[point][output]`. See [`Self::sweep_into`].
+    pub fn sweep(&self, frequencies: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
+        let no = self.probes.len();
+        let mut flat = vec![Complex::new(0.0, 0.0); frequencies.len() * no];
+        self.sweep_into(frequencies, &mut flat)?;
+        if no == 0 {
+            return Ok(vec![Vec::new(); frequencies.len()]);
+        }
+        Ok(flat.chunks_exact(no).map(<[_]>::to_vec).collect())
+    }
+
+    /// All outputs at all `frequencies` into `out`, point-major: output `o` at point `i` is
+    /// `out[i * output_count() + o]`. On error (the first singular point in order) `out`
+    /// holds no meaning.
     ///
-    /// Inside a chunk, systems of up to 8 DOFs are solved [`LANES`] points at a time in
-    /// lockstep (one point per SIMD lane, each with its own pivoting), which hides the
+    /// Points are independent, so the sweep splits across rayon's threads in chunks. Inside
+    /// a chunk, systems of up to 8 DOFs are solved [`Lanes::WIDTH`] points at a time in
+    /// lockstep (one point per SIMD lane: 8 with AVX-512, 4 with AVX2), which hides the
     /// latency of the serial elimination. Every lane performs exactly the operations of
     /// [`FrfEngine::outputs_into`], so each point's numbers are bit-for-bit those of the
-    /// one-point path, whatever the grouping.
-    pub fn sweep(&self, frequencies: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        const CHUNK: usize = 256;
-        let chunks: Vec<Result<Vec<Vec<Complex<f64>>>, SingularAt>> = frequencies
-            .par_chunks(CHUNK)
-            .map(|fs| self.sweep_chunk(fs))
-            .collect();
-        let mut all = Vec::with_capacity(frequencies.len());
-        for c in chunks {
-            all.extend(c?);
-        }
-        Ok(all)
-    }
-
-    /// One chunk of [`FrfEngine::sweep`], stopping at its first singular point.
-    fn sweep_chunk(&self, fs: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        #[cfg(target_arch = "x86_64")]
-        if self.n <= 8 {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F.
-                return unsafe { self.sweep_chunk_avx512(fs) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2.
-                return unsafe { self.sweep_chunk_avx2(fs) };
-            }
-        }
-        self.sweep_points(fs)
-    }
-
-    /// Point by point through [`FrfEngine::outputs_into`].
-    fn sweep_points(&self, fs: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        let mut ws = self.workspace();
-        fs.iter()
-            .map(|&f| {
-                let mut out = vec![Complex::new(0.0, 0.0); self.probes.len()];
-                self.outputs_into(f, &mut ws, &mut out).map(|_| out)
-            })
-            .collect()
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f")]
-    unsafe fn sweep_chunk_avx512(&self, fs: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        self.sweep_lanes(fs)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn sweep_chunk_avx2(&self, fs: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        self.sweep_lanes(fs)
-    }
-
-    /// Groups of `LANES` points in lockstep, the rest (and any group with a zero pivot)
-    /// point by point.
-    #[inline(always)]
-    fn sweep_lanes(&self, fs: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        let mut ws = self.workspace();
-        let mut all = Vec::with_capacity(fs.len());
-        let one = |f: f64, ws: &mut Workspace| {
-            let mut out = vec![Complex::new(0.0, 0.0); self.probes.len()];
-            self.outputs_into(f, ws, &mut out).map(|_| out)
-        };
-        let mut groups = fs.chunks_exact(LANES);
-        for g in &mut groups {
-            let g: &[f64; LANES] = g.try_into().expect("a group of LANES points");
-            let solved = match self.n {
-                1 => self.outputs_lanes::<1>(g),
-                2 => self.outputs_lanes::<2>(g),
-                3 => self.outputs_lanes::<3>(g),
-                4 => self.outputs_lanes::<4>(g),
-                5 => self.outputs_lanes::<5>(g),
-                6 => self.outputs_lanes::<6>(g),
-                7 => self.outputs_lanes::<7>(g),
-                8 => self.outputs_lanes::<8>(g),
-                _ => None,
-            };
-            match solved {
-                Some(outs) => all.extend(outs),
-                // A zero pivot in some lane: point by point, which reports the first
-                // singular point in order.
-                None => {
-                    for &f in g {
-                        all.push(one(f, &mut ws)?);
-                    }
-                }
-            }
-        }
-        for &f in groups.remainder() {
-            all.push(one(f, &mut ws)?);
-        }
-        Ok(all)
-    }
-
-    /// [`FrfEngine::outputs_into`] for `LANES` points at once, n = N; `None` when any lane
-    /// meets a zero pivot.
-    #[inline(always)]
-    fn outputs_lanes<const N: usize>(
+    /// one-point path, whatever the grouping, thread count or SIMD width.
+    ///
+    /// # Panics
+    /// When `out.len() != frequencies.len() * output_count()`.
+    pub fn sweep_into(
         &self,
-        fs: &[f64; LANES],
-    ) -> Option<[Vec<Complex<f64>>; LANES]> {
-        let k = rows::<N>(&self.stiffness);
-        let m = rows::<N>(&self.mass);
-        let h = rows::<N>(&self.hysteretic);
-        let w = V(fs.map(|f| 2.0 * std::f64::consts::PI * f));
-        let w2 = w * w;
-        let c: [&[[f64; N]; N]; LANES] = fs.map(|f| rows::<N>(self.damping_at(f)));
-        // Usually every lane is in the same damping band: broadcast rather than gather.
-        let same_band = c.iter().all(|ci| std::ptr::eq(*ci, c[0]));
-        let mut a = [[Cv::ZERO; N]; N];
-        let mut x = [Cv::ZERO; N];
-        for i in 0..N {
-            for j in 0..N {
-                let cij = if same_band {
-                    V::splat(c[0][i][j])
-                } else {
-                    V(std::array::from_fn(|l| c[l][i][j]))
-                };
-                a[i][j] = Cv {
-                    re: V::splat(k[i][j]) - w2 * V::splat(m[i][j]),
-                    im: w * cij + V::splat(h[i][j]),
-                };
-            }
-            x[i] = Cv {
-                re: V::splat(self.load[i]),
-                im: V::splat(0.0),
-            };
-        }
-        if !solve_lanes(&mut a, &mut x) {
-            return None;
-        }
-        let iw: [Complex<f64>; LANES] = w.0.map(|w| Complex::new(0.0, w));
-        let mut outs: [Vec<Complex<f64>>; LANES] =
-            std::array::from_fn(|_| Vec::with_capacity(self.probes.len()));
-        for (c, order) in &self.probes {
-            let c: &[f64; N] = c[..N].try_into().expect("length-n probe");
-            let mut y = Cv::ZERO;
-            for i in 0..N {
-                y = y + x[i].scale(V::splat(c[i]));
-            }
-            let p = Cv::from_lanes(iw.map(|iw| iw.powu(u32::from(*order))));
-            let y = y * p;
-            for (l, out) in outs.iter_mut().enumerate() {
-                out.push(Complex::new(y.re.0[l], y.im.0[l]));
-            }
-        }
-        Some(outs)
-    }
-}
-
-/// Points per lockstep group in [`FrfEngine::sweep`].
-const LANES: usize = 8;
-
-/// One f64 per lane; every operation is the lane-wise IEEE operation (no fusing), so a lane
-/// computes exactly what scalar code computes.
-#[derive(Clone, Copy, Debug)]
-struct V([f64; LANES]);
-
-impl V {
-    #[inline(always)]
-    fn splat(x: f64) -> V {
-        V([x; LANES])
-    }
-
-    #[inline(always)]
-    fn zip(self, o: V, f: impl Fn(f64, f64) -> f64) -> V {
-        V(std::array::from_fn(|l| f(self.0[l], o.0[l])))
-    }
-}
-
-macro_rules! lane_op {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl std::ops::$tr for V {
-            type Output = V;
-            #[inline(always)]
-            fn $f(self, o: V) -> V {
-                self.zip(o, |a, b| a $op b)
-            }
-        }
-    };
-}
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
-
-impl std::ops::Neg for V {
-    type Output = V;
-    #[inline(always)]
-    fn neg(self) -> V {
-        V(self.0.map(|a| -a))
-    }
-}
-
-/// A complex number per lane, with num-complex's formulas for every operation.
-#[derive(Clone, Copy, Debug)]
-struct Cv {
-    re: V,
-    im: V,
-}
-
-impl Cv {
-    const ZERO: Cv = Cv {
-        re: V([0.0; LANES]),
-        im: V([0.0; LANES]),
-    };
-
-    #[inline(always)]
-    fn from_lanes(z: [Complex<f64>; LANES]) -> Cv {
-        Cv {
-            re: V(z.map(|z| z.re)),
-            im: V(z.map(|z| z.im)),
-        }
-    }
-
-    /// |z|² = re·re + im·im.
-    #[inline(always)]
-    fn norm_sqr(self) -> V {
-        self.re * self.re + self.im * self.im
-    }
-
-    /// 1/z = (re/|z|², −im/|z|²), as `Complex::inv`.
-    #[inline(always)]
-    fn inv(self) -> Cv {
-        let n = self.norm_sqr();
-        Cv {
-            re: self.re / n,
-            im: -self.im / n,
-        }
-    }
-
-    /// z · s for real s, as `Complex * f64`.
-    #[inline(always)]
-    fn scale(self, s: V) -> Cv {
-        Cv {
-            re: self.re * s,
-            im: self.im * s,
-        }
-    }
-
-    /// Per lane: `keep[l] ? a : b`.
-    #[inline(always)]
-    fn select(keep: [bool; LANES], a: Cv, b: Cv) -> Cv {
-        Cv {
-            re: V(std::array::from_fn(|l| {
-                if keep[l] {
-                    a.re.0[l]
-                } else {
-                    b.re.0[l]
-                }
-            })),
-            im: V(std::array::from_fn(|l| {
-                if keep[l] {
-                    a.im.0[l]
-                } else {
-                    b.im.0[l]
-                }
-            })),
-        }
-    }
-}
-
-impl std::ops::Add for Cv {
-    type Output = Cv;
-    #[inline(always)]
-    fn add(self, o: Cv) -> Cv {
-        Cv {
-            re: self.re + o.re,
-            im: self.im + o.im,
-        }
-    }
-}
-
-impl std::ops::Sub for Cv {
-    type Output = Cv;
-    #[inline(always)]
-    fn sub(self, o: Cv) -> Cv {
-        Cv {
-            re: self.re - o.re,
-            im: self.im - o.im,
-        }
-    }
-}
-
-impl std::ops::Mul for Cv {
-    type Output = Cv;
-    #[inline(always)]
-    fn mul(self, o: Cv) -> Cv {
-        Cv {
-            re: self.re * o.re - self.im * o.im,
-            im: self.re * o.im + self.im * o.re,
-        }
-    }
-}
-
-impl std::ops::Div for Cv {
-    type Output = Cv;
-    #[inline(always)]
-    fn div(self, o: Cv) -> Cv {
-        let n = o.norm_sqr();
-        Cv {
-            re: (self.re * o.re + self.im * o.im) / n,
-            im: (self.im * o.re - self.re * o.im) / n,
-        }
-    }
-}
-
-/// [`solve_rows`] on `LANES` systems at once, each lane pivoting on its own; false when any
-/// lane meets a zero pivot.
-#[inline(always)]
-fn solve_lanes<const N: usize>(a: &mut [[Cv; N]; N], b: &mut [Cv; N]) -> bool {
-    for k in 0..N {
-        // Per lane: the first row of largest |a_rk|², as the one-point search picks it.
-        let mut p = [k as u64; LANES];
-        let mut best = a[k][k].norm_sqr();
-        for (r, row) in a.iter().enumerate().skip(k + 1) {
-            let v = row[k].norm_sqr();
-            let take: [bool; LANES] = std::array::from_fn(|l| v.0[l] > best.0[l]);
-            best = V(std::array::from_fn(|l| {
-                if take[l] {
-                    v.0[l]
-                } else {
-                    best.0[l]
-                }
-            }));
-            p = std::array::from_fn(|l| if take[l] { r as u64 } else { p[l] });
-        }
-        if best.0.contains(&0.0) {
-            return false;
-        }
-        if p.iter().all(|&pl| pl == p[0]) {
-            // One pivot row for all lanes: swap whole vectors.
-            let pl = p[0] as usize;
-            if pl != k {
-                let (lo, hi) = a.split_at_mut(pl);
-                lo[k][k..].swap_with_slice(&mut hi[0][k..]);
-                b.swap(k, pl);
-            }
+        frequencies: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        const CHUNK: usize = 256;
+        let no = self.probes.len();
+        assert_eq!(
+            out.len(),
+            frequencies.len() * no,
+            "sweep_into: output length"
+        );
+        let results: Vec<Result<(), SingularAt>> = if no == 0 {
+            frequencies
+                .par_chunks(CHUNK)
+                .map(|fs| self.sweep_chunk(fs, &mut []))
+                .collect()
         } else {
-            for (l, &pl) in p.iter().enumerate() {
-                let pl = pl as usize;
-                if pl != k {
-                    let (lo, hi) = a.split_at_mut(pl);
-                    let (rk, rp) = (&mut lo[k], &mut hi[0]);
-                    for c in k..N {
-                        std::mem::swap(&mut rk[c].re.0[l], &mut rp[c].re.0[l]);
-                        std::mem::swap(&mut rk[c].im.0[l], &mut rp[c].im.0[l]);
-                    }
-                    let (lo, hi) = b.split_at_mut(pl);
-                    std::mem::swap(&mut lo[k].re.0[l], &mut hi[0].re.0[l]);
-                    std::mem::swap(&mut lo[k].im.0[l], &mut hi[0].im.0[l]);
+            frequencies
+                .par_chunks(CHUNK)
+                .zip(out.par_chunks_mut(CHUNK * no))
+                .map(|(fs, out)| self.sweep_chunk(fs, out))
+                .collect()
+        };
+        results.into_iter().collect()
+    }
+
+    /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
+    fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if self.n <= 8 && has!("avx512f") && has!("fma") {
+                // SAFETY: the CPU has AVX-512F and FMA.
+                return unsafe { self.sweep_chunk_avx512(fs, out) };
+            }
+            if self.n <= 8 && has!("avx2") && has!("fma") {
+                // SAFETY: the CPU has AVX2 and FMA.
+                return unsafe { self.sweep_chunk_avx2(fs, out) };
+            }
+            if has!("fma") {
+                // SAFETY: the CPU has FMA.
+                return unsafe { self.sweep_chunk_fma(fs, out) };
+            }
+        }
+        self.sweep_sized::<f64>(fs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    unsafe fn sweep_chunk_avx512(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        self.sweep_sized::<Pair<Avx512>>(fs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sweep_chunk_avx2(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        self.sweep_sized::<Pair<Avx2>>(fs, out)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn sweep_chunk_fma(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        self.sweep_sized::<f64>(fs, out)
+    }
+
+    #[inline(always)]
+    fn sweep_sized<L: Lanes>(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        sized!(self.n, N => self.sweep_lanes::<L, N>(fs, out)).unwrap_or_else(|| {
+            let mut ws = self.workspace();
+            let no = self.probes.len();
+            for (i, &f) in fs.iter().enumerate() {
+                self.outputs_into_any(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Groups of `L::WIDTH` points in lockstep; a short last group is padded with copies of
+    /// its last point. A group with a zero pivot in some lane goes point by point, which
+    /// reports the first singular point in order.
+    #[inline(always)]
+    fn sweep_lanes<L: Lanes, const N: usize>(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let no = self.probes.len();
+        let width = L::WIDTH;
+        let mut spare = vec![Complex::new(0.0, 0.0); width * no];
+        for start in (0..fs.len()).step_by(width) {
+            let take = (fs.len() - start).min(width);
+            let mut group = [0.0; MAX_WIDTH];
+            for (l, f) in group[..width].iter_mut().enumerate() {
+                *f = fs[start + l.min(take - 1)];
+            }
+            let dest = &mut out[start * no..(start + take) * no];
+            let solved = if take == width {
+                self.outputs_lanes::<L, N>(&group[..width], dest)
+            } else {
+                let ok = self.outputs_lanes::<L, N>(&group[..width], &mut spare);
+                dest.copy_from_slice(&spare[..take * no]);
+                ok
+            };
+            if !solved {
+                for (l, &f) in fs[start..start + take].iter().enumerate() {
+                    self.outputs_one::<N>(f, &mut dest[l * no..(l + 1) * no])?;
                 }
             }
         }
-        let (upper, lower) = a.split_at_mut(k + 1);
-        let pivot_row = &upper[k];
-        let inv_pivot = pivot_row[k].inv();
-        let bk = b[k];
-        for (row, br) in lower.iter_mut().zip(b[k + 1..].iter_mut()) {
-            let factor = row[k] * inv_pivot;
-            // The one-point path skips a row whose multiplier is exactly zero.
-            let skip: [bool; LANES] =
-                std::array::from_fn(|l| factor.re.0[l] == 0.0 && factor.im.0[l] == 0.0);
-            if skip == [false; LANES] {
-                for c in k + 1..N {
-                    row[c] = row[c] - factor * pivot_row[c];
-                }
-                *br = *br - factor * bk;
-            } else if skip != [true; LANES] {
-                for c in k + 1..N {
-                    row[c] = Cv::select(skip, row[c], row[c] - factor * pivot_row[c]);
-                }
-                *br = Cv::select(skip, *br, *br - factor * bk);
+        Ok(())
+    }
+
+    /// [`FrfEngine::outputs_into`] for one point, n = N.
+    #[inline(always)]
+    fn outputs_one<const N: usize>(
+        &self,
+        f_hz: f64,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        if self.outputs_lanes::<f64, N>(&[f_hz], out) {
+            Ok(())
+        } else {
+            Err(SingularAt { frequency_hz: f_hz })
+        }
+    }
+
+    /// Every output at the `L::WIDTH` points `fs` into `out` (point-major); false when any
+    /// lane meets a zero pivot.
+    #[inline(always)]
+    fn outputs_lanes<L: Lanes, const N: usize>(
+        &self,
+        fs: &[f64],
+        out: &mut [Complex<f64>],
+    ) -> bool {
+        let Some((w, x)) = self.solve_lanes::<L, N>(fs) else {
+            return false;
+        };
+        let no = self.probes.len();
+        let (mut re, mut im) = ([0.0; MAX_WIDTH], [0.0; MAX_WIDTH]);
+        for (o, (c, order)) in self.probes.iter().enumerate() {
+            let y = project(c, *order, w, |i| x[i]);
+            y.re.write(&mut re);
+            y.im.write(&mut im);
+            for l in 0..L::WIDTH {
+                out[l * no + o] = Complex::new(re[l], im[l]);
             }
         }
+        true
     }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for c in k + 1..N {
-            s = s - a[k][c] * b[c];
-        }
-        b[k] = s / a[k][k];
-    }
-    true
 }
 
 #[cfg(test)]
@@ -661,6 +616,71 @@ mod tests {
                     for (a, b) in got.iter().zip(&out) {
                         assert_eq!(a.re.to_bits(), b.re.to_bits(), "{} {f} Hz", study.name);
                         assert_eq!(a.im.to_bits(), b.im.to_bits(), "{} {f} Hz", study.name);
+                    }
+                }
+            }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn sweep_avx2<L: Lanes>(e: &FrfEngine, fs: &[f64], out: &mut [Complex<f64>]) -> bool {
+        e.sweep_sized::<L>(fs, out).is_ok()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    fn sweep_avx512<L: Lanes>(e: &FrfEngine, fs: &[f64], out: &mut [Complex<f64>]) -> bool {
+        e.sweep_sized::<L>(fs, out).is_ok()
+    }
+
+    /// Every lane width this CPU can run — not only the widest, which `sweep` picks — gives
+    /// the one-point path's bits, with a ragged last group and a damping-rate switch.
+    #[test]
+    fn every_lane_width_matches_the_one_point_path() {
+        let mut freqs: Vec<f64> = (0..203).map(|i| 0.05 + 0.137 * i as f64).collect();
+        freqs.extend([3.0, 2.999_999_999, 0.0, 1e-3, 2.5]);
+        for study in studies() {
+            let model = study.model();
+            let load = model.unit_load_vector(&study.network, study.load.at);
+            for case in &study.cases {
+                let e = FrfEngine::new(&model, &study.network, case, &load, &study.outputs);
+                let no = e.output_count();
+                let mut reference = vec![Complex::new(0.0, 0.0); freqs.len() * no];
+                let mut ws = e.workspace();
+                for (f, out) in freqs.iter().zip(reference.chunks_exact_mut(no)) {
+                    e.outputs_into(*f, &mut ws, out).expect("point");
+                }
+                let same = |got: &[Complex<f64>], width: &str| {
+                    for (k, (a, b)) in got.iter().zip(&reference).enumerate() {
+                        let at = format!("{} {width} at {} Hz", study.name, freqs[k / no]);
+                        assert_eq!(a.re.to_bits(), b.re.to_bits(), "{at}");
+                        assert_eq!(a.im.to_bits(), b.im.to_bits(), "{at}");
+                    }
+                };
+                let mut got = vec![Complex::new(0.0, 0.0); freqs.len() * no];
+                assert!(e.sweep_sized::<f64>(&freqs, &mut got).is_ok());
+                same(&got, "1 lane");
+                assert!(e.sweep_sized::<Pair<f64>>(&freqs, &mut got).is_ok());
+                same(&got, "2 lanes");
+                #[cfg(target_arch = "x86_64")]
+                {
+                    use std::arch::is_x86_feature_detected as has;
+                    if has!("avx2") && has!("fma") {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        assert!(unsafe { sweep_avx2::<Avx2>(&e, &freqs, &mut got) });
+                        same(&got, "AVX2");
+                        // SAFETY: as above.
+                        assert!(unsafe { sweep_avx2::<Pair<Avx2>>(&e, &freqs, &mut got) });
+                        same(&got, "2 × AVX2");
+                    }
+                    if has!("avx512f") && has!("fma") {
+                        // SAFETY: the CPU has AVX-512F and FMA.
+                        assert!(unsafe { sweep_avx512::<Avx512>(&e, &freqs, &mut got) });
+                        same(&got, "AVX-512");
+                        // SAFETY: as above.
+                        assert!(unsafe { sweep_avx512::<Pair<Avx512>>(&e, &freqs, &mut got) });
+                        same(&got, "2 × AVX-512");
                     }
                 }
             }

@@ -3,6 +3,12 @@
 
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 
+pub(crate) mod lanes;
+
+pub use lanes::LockstepKernel6;
+
+use lanes::{solve_lockstep, Cx};
+
 /// Eigenpairs of K φ = λ M φ, λ ascending, φ normalised to φᵀ M φ = 1.
 #[derive(Clone, Debug)]
 pub struct GeneralisedEigen {
@@ -68,13 +74,30 @@ pub fn kinetic_energy_shares(mass: &DMatrix<f64>, phi: &[Complex<f64>]) -> Vec<f
 /// the generic decomposition's allocation and permutation bookkeeping cost more than the
 /// arithmetic; this loop allocates nothing and eliminates the right-hand side alongside.
 ///
-/// Sizes up to 8 run a copy of the same loop specialised on n at compile time
-/// (fully unrolled, no bounds checks); every size performs the same operations in the same
-/// order, so the result does not depend on which path ran.
+/// Sizes up to 8 run [`lanes::solve_lockstep`] with one lane, specialised on n at compile
+/// time (fully unrolled, no bounds checks); larger sizes run the same operations in the same
+/// order over slices, so the result does not depend on which path ran. Both use fused
+/// multiply-adds: in hardware where the CPU has FMA, else through libm, with the same bits.
 #[inline]
 pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     debug_assert_eq!(a.len(), n * n);
     debug_assert_eq!(b.len(), n);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has FMA.
+        return unsafe { solve_fma(n, a, b) };
+    }
+    solve_any(n, a, b)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn solve_fma(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+    solve_any(n, a, b)
+}
+
+#[inline(always)]
+fn solve_any(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     match n {
         0 => true,
         1 => solve_fixed::<1>(a, b),
@@ -89,85 +112,30 @@ pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex
     }
 }
 
-/// `a` (at least n² long) as n rows of n, and `b` (at least n long) as an array.
-#[inline(always)]
-pub(crate) fn as_fixed<'a, const N: usize>(
-    a: &'a mut [Complex<f64>],
-    b: &'a mut [Complex<f64>],
-) -> (&'a mut [[Complex<f64>; N]; N], &'a mut [Complex<f64>; N]) {
-    let (rows, _) = a[..N * N].as_chunks_mut::<N>();
-    let a: &mut [[Complex<f64>; N]; N] = rows.try_into().expect("n×n matrix");
-    let b: &mut [Complex<f64>; N] = (&mut b[..N]).try_into().expect("length-n vector");
-    (a, b)
-}
-
 /// [`solve_complex_in_place`] for n = N known at compile time.
 #[inline(always)]
 fn solve_fixed<const N: usize>(a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    let (a, b) = as_fixed::<N>(a, b);
-    solve_rows(a, b)
-}
-
-/// The elimination on fixed-size rows; the operations and their order are those of
-/// [`solve_dynamic`].
-#[inline(always)]
-pub(crate) fn solve_rows<const N: usize>(
-    a: &mut [[Complex<f64>; N]; N],
-    b: &mut [Complex<f64>; N],
-) -> bool {
-    for k in 0..N {
-        let mut p = k;
-        let mut best = a[k][k].norm_sqr();
-        for (r, row) in a.iter().enumerate().skip(k + 1) {
-            let v = row[k].norm_sqr();
-            if v > best {
-                best = v;
-                p = r;
-            }
-        }
-        if best == 0.0 {
-            return false;
-        }
-        if p != k {
-            let (lo, hi) = a.split_at_mut(p);
-            let (rk, rp) = (&mut lo[k], &mut hi[0]);
-            for c in k..N {
-                std::mem::swap(&mut rk[c], &mut rp[c]);
-            }
-            b.swap(k, p);
-        }
-        let (upper, lower) = a.split_at_mut(k + 1);
-        let pivot_row = &upper[k];
-        let inv_pivot = pivot_row[k].inv();
-        let bk = b[k];
-        for (row, br) in lower.iter_mut().zip(b[k + 1..].iter_mut()) {
-            let factor = row[k] * inv_pivot;
-            if factor == Complex::new(0.0, 0.0) {
-                continue;
-            }
-            for c in k + 1..N {
-                row[c] -= factor * pivot_row[c];
-            }
-            *br -= factor * bk;
-        }
+    let mut am: [[Cx<f64>; N]; N] =
+        std::array::from_fn(|i| std::array::from_fn(|j| a[i * N + j].into()));
+    let mut bm: [Cx<f64>; N] = std::array::from_fn(|i| b[i].into());
+    if !solve_lockstep(&mut am, &mut bm) {
+        return false;
     }
-    for k in (0..N).rev() {
-        let mut s = b[k];
-        for c in k + 1..N {
-            s -= a[k][c] * b[c];
-        }
-        b[k] = s / a[k][k];
+    for (bi, x) in b.iter_mut().zip(bm) {
+        *bi = x.into();
     }
     true
 }
 
-/// [`solve_complex_in_place`] for any n.
+/// [`lanes::solve_lockstep`]'s operations, one lane, for any n, over row-major slices.
+#[inline(always)]
 fn solve_dynamic(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+    let at = |a: &[Complex<f64>], i: usize, j: usize| -> Cx<f64> { a[i * n + j].into() };
     for k in 0..n {
         let mut p = k;
-        let mut best = a[k * n + k].norm_sqr();
+        let mut best = at(a, k, k).norm_sqr();
         for r in k + 1..n {
-            let v = a[r * n + k].norm_sqr();
+            let v = at(a, r, k).norm_sqr();
             if v > best {
                 best = v;
                 p = r;
@@ -177,33 +145,34 @@ fn solve_dynamic(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bo
             return false;
         }
         if p != k {
-            for c in k..n {
+            for c in 0..n {
                 a.swap(k * n + c, p * n + c);
             }
             b.swap(k, p);
         }
-        let inv_pivot = a[k * n + k].inv();
+        let pivot_inv = at(a, k, k).inv();
+        a[k * n + k] = pivot_inv.into();
         let (upper, lower) = a.split_at_mut((k + 1) * n);
         let pivot_row = &upper[k * n..(k + 1) * n];
-        let bk = b[k];
+        let bk: Cx<f64> = b[k].into();
         for r in 0..n - k - 1 {
             let row = &mut lower[r * n..(r + 1) * n];
-            let factor = row[k] * inv_pivot;
-            if factor == Complex::new(0.0, 0.0) {
+            let f = Cx::from(row[k]).mul(pivot_inv);
+            if f.is_zero() {
                 continue;
             }
             for c in k + 1..n {
-                row[c] -= factor * pivot_row[c];
+                row[c] = Cx::from(row[c]).sub_mul(f, pivot_row[c].into()).into();
             }
-            b[k + 1 + r] -= factor * bk;
+            b[k + 1 + r] = Cx::from(b[k + 1 + r]).sub_mul(f, bk).into();
         }
     }
     for k in (0..n).rev() {
-        let mut s = b[k];
-        for c in k + 1..n {
-            s -= a[k * n + c] * b[c];
+        let mut s: Cx<f64> = b[k].into();
+        for (c, &bc) in b.iter().enumerate().skip(k + 1) {
+            s = s.sub_mul(at(a, k, c), bc.into());
         }
-        b[k] = s / a[k * n + k];
+        b[k] = s.mul(at(a, k, k)).into();
     }
     true
 }
@@ -259,7 +228,7 @@ mod tests {
                 let ok2 = solve_dynamic(n, &mut a2, &mut b2);
                 assert_eq!(ok1, ok2);
                 if ok1 {
-                    for (x, y) in b1.iter().zip(&b2).chain(a1.iter().zip(&a2)) {
+                    for (x, y) in b1.iter().zip(&b2) {
                         assert_eq!(x.re.to_bits(), y.re.to_bits());
                         assert_eq!(x.im.to_bits(), y.im.to_bits());
                     }

@@ -1,0 +1,628 @@
+//! Several small complex systems solved in lockstep, one per SIMD lane, and the scalar
+//! case as one lane of the same code.
+//!
+//! A frequency sweep solves the same 6×6 pattern thousands of times. One solve alone is
+//! latency-bound (each pivot waits on the one before), so the sweep gives each SIMD lane its
+//! own frequency point and runs [`solve_lockstep`] on [`Lanes::WIDTH`] points at once: 8 with
+//! AVX-512, 4 with AVX2, 1 for the scalar path. Every lane performs, in the same order, the
+//! operations the one-lane instance performs — IEEE add, subtract, multiply, divide and fused
+//! multiply-add, each correctly rounded — so a point's result has the same bits whichever
+//! width solved it, and on any machine (the scalar `f64::mul_add` is the same fused
+//! operation, in hardware or in libm).
+
+use std::mem::MaybeUninit;
+
+use nalgebra::Complex;
+
+/// Widest lane count any implementation has.
+pub(crate) const MAX_WIDTH: usize = 16;
+
+/// `WIDTH` doubles operated on together. Implementations other than `f64` must only be
+/// created inside code compiled for (and dispatched to after detecting) their CPU features.
+pub(crate) trait Lanes: Copy {
+    /// Number of lanes.
+    const WIDTH: usize;
+    /// Per-lane truth value.
+    type Mask: Copy;
+    /// All lanes `x`.
+    fn splat(x: f64) -> Self;
+    /// Lane `l` is `f(l)`.
+    fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// Lanes from `xs[..WIDTH]`.
+    fn load(xs: &[f64]) -> Self;
+    /// The lanes into `out[..WIDTH]`.
+    fn write(self, out: &mut [f64]);
+    fn mul(self, o: Self) -> Self;
+    fn div(self, o: Self) -> Self;
+    /// `self · b + c`, rounded once.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// `c − self · b`, rounded once.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// Lane-wise `self > o` (false for NaN).
+    fn gt(self, o: Self) -> Self::Mask;
+    /// Lane-wise `self == o` (false for NaN; −0 == +0).
+    fn eq(self, o: Self) -> Self::Mask;
+    fn and(m: Self::Mask, n: Self::Mask) -> Self::Mask;
+    /// Lane-wise `m ? a : b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    fn all(m: Self::Mask) -> bool;
+    fn any(m: Self::Mask) -> bool;
+
+    /// −self, exactly (a sign flip, as scalar negation, zeros included).
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.mul(Self::splat(-1.0))
+    }
+}
+
+impl Lanes for f64 {
+    const WIDTH: usize = 1;
+    type Mask = bool;
+    #[inline(always)]
+    fn splat(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> f64 {
+        f(0)
+    }
+    #[inline(always)]
+    fn load(xs: &[f64]) -> f64 {
+        xs[0]
+    }
+    #[inline(always)]
+    fn write(self, out: &mut [f64]) {
+        out[0] = self;
+    }
+    #[inline(always)]
+    fn mul(self, o: f64) -> f64 {
+        self * o
+    }
+    #[inline(always)]
+    fn div(self, o: f64) -> f64 {
+        self / o
+    }
+    #[inline(always)]
+    fn mul_add(self, b: f64, c: f64) -> f64 {
+        f64::mul_add(self, b, c)
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: f64, c: f64) -> f64 {
+        // −a·b + c with one rounding: negation is exact.
+        f64::mul_add(-self, b, c)
+    }
+    #[inline(always)]
+    fn gt(self, o: f64) -> bool {
+        self > o
+    }
+    #[inline(always)]
+    fn eq(self, o: f64) -> bool {
+        self == o
+    }
+    #[inline(always)]
+    fn and(m: bool, n: bool) -> bool {
+        m && n
+    }
+    #[inline(always)]
+    fn select(m: bool, a: f64, b: f64) -> f64 {
+        if m {
+            a
+        } else {
+            b
+        }
+    }
+    #[inline(always)]
+    fn all(m: bool) -> bool {
+        m
+    }
+    #[inline(always)]
+    fn any(m: bool) -> bool {
+        m
+    }
+}
+
+/// Two lane groups in one instruction stream (`Pair<Avx512>`: sixteen lanes), so one
+/// group's division and pivot-search latency overlaps the other's arithmetic.
+#[derive(Clone, Copy)]
+pub(crate) struct Pair<L>(L, L);
+
+impl<L: Lanes> Lanes for Pair<L> {
+    const WIDTH: usize = 2 * L::WIDTH;
+    type Mask = (L::Mask, L::Mask);
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Pair(L::splat(x), L::splat(x))
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        let lo = L::from_fn(&mut f);
+        Pair(lo, L::from_fn(|l| f(l + L::WIDTH)))
+    }
+    #[inline(always)]
+    fn load(xs: &[f64]) -> Self {
+        Pair(L::load(xs), L::load(&xs[L::WIDTH..]))
+    }
+    #[inline(always)]
+    fn write(self, out: &mut [f64]) {
+        self.0.write(out);
+        self.1.write(&mut out[L::WIDTH..]);
+    }
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Pair(self.0.mul(o.0), self.1.mul(o.1))
+    }
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Pair(self.0.div(o.0), self.1.div(o.1))
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Pair(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Pair(self.0.neg_mul_add(b.0, c.0), self.1.neg_mul_add(b.1, c.1))
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::Mask {
+        (self.0.gt(o.0), self.1.gt(o.1))
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> Self::Mask {
+        (self.0.eq(o.0), self.1.eq(o.1))
+    }
+    #[inline(always)]
+    fn and(m: Self::Mask, n: Self::Mask) -> Self::Mask {
+        (L::and(m.0, n.0), L::and(m.1, n.1))
+    }
+    #[inline(always)]
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self {
+        Pair(L::select(m.0, a.0, b.0), L::select(m.1, a.1, b.1))
+    }
+    #[inline(always)]
+    fn all(m: Self::Mask) -> bool {
+        L::all(m.0) & L::all(m.1)
+    }
+    #[inline(always)]
+    fn any(m: Self::Mask) -> bool {
+        L::any(m.0) | L::any(m.1)
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use x86::{Avx2, Avx512};
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    //! The intrinsics below are sound to call only on a CPU with the named features. Values
+    //! of these types are only made inside functions compiled with those features and
+    //! reached after `is_x86_feature_detected!` said yes (`analysis::frf`'s dispatch); the
+    //! methods are `inline(always)` so they compile into those functions.
+
+    use super::Lanes;
+    use std::arch::x86_64::*;
+
+    /// Four lanes in an AVX2 register (FMA3 for the fused operations).
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx2(__m256d);
+
+    /// Eight lanes in an AVX-512 register.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Avx512(__m512d);
+
+    impl Lanes for Avx2 {
+        const WIDTH: usize = 4;
+        type Mask = __m256d;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            // SAFETY (this and every block below): see the module note.
+            Avx2(unsafe { _mm256_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+            let a: [f64; 4] = std::array::from_fn(f);
+            Avx2(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn load(xs: &[f64]) -> Self {
+            let xs: &[f64; 4] = xs[..4].try_into().expect("4 lanes");
+            Avx2(unsafe { _mm256_loadu_pd(xs.as_ptr()) })
+        }
+        #[inline(always)]
+        fn write(self, out: &mut [f64]) {
+            let out: &mut [f64; 4] = (&mut out[..4]).try_into().expect("4 lanes");
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            Avx2(unsafe { _mm256_mul_pd(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            Avx2(unsafe { _mm256_div_pd(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Avx2(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            Avx2(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> __m256d {
+            unsafe { _mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn eq(self, o: Self) -> __m256d {
+            unsafe { _mm256_cmp_pd::<_CMP_EQ_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn and(m: __m256d, n: __m256d) -> __m256d {
+            unsafe { _mm256_and_pd(m, n) }
+        }
+        #[inline(always)]
+        fn select(m: __m256d, a: Self, b: Self) -> Self {
+            // blendv takes its second operand where the mask is set.
+            Avx2(unsafe { _mm256_blendv_pd(b.0, a.0, m) })
+        }
+        #[inline(always)]
+        fn all(m: __m256d) -> bool {
+            unsafe { _mm256_movemask_pd(m) == 0b1111 }
+        }
+        #[inline(always)]
+        fn any(m: __m256d) -> bool {
+            unsafe { _mm256_movemask_pd(m) != 0 }
+        }
+    }
+
+    impl Lanes for Avx512 {
+        const WIDTH: usize = 8;
+        type Mask = __mmask8;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Avx512(unsafe { _mm512_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
+            let a: [f64; 8] = std::array::from_fn(f);
+            Avx512(unsafe { _mm512_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn load(xs: &[f64]) -> Self {
+            let xs: &[f64; 8] = xs[..8].try_into().expect("8 lanes");
+            Avx512(unsafe { _mm512_loadu_pd(xs.as_ptr()) })
+        }
+        #[inline(always)]
+        fn write(self, out: &mut [f64]) {
+            let out: &mut [f64; 8] = (&mut out[..8]).try_into().expect("8 lanes");
+            unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) }
+        }
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            Avx512(unsafe { _mm512_mul_pd(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            Avx512(unsafe { _mm512_div_pd(self.0, o.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Avx512(unsafe { _mm512_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            Avx512(unsafe { _mm512_fnmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn gt(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn eq(self, o: Self) -> __mmask8 {
+            unsafe { _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(self.0, o.0) }
+        }
+        #[inline(always)]
+        fn and(m: __mmask8, n: __mmask8) -> __mmask8 {
+            m & n
+        }
+        #[inline(always)]
+        fn select(m: __mmask8, a: Self, b: Self) -> Self {
+            // mask_blend takes its second operand where the mask is set.
+            Avx512(unsafe { _mm512_mask_blend_pd(m, b.0, a.0) })
+        }
+        #[inline(always)]
+        fn all(m: __mmask8) -> bool {
+            m == 0xff
+        }
+        #[inline(always)]
+        fn any(m: __mmask8) -> bool {
+            m != 0
+        }
+    }
+}
+
+/// A complex number per lane.
+#[derive(Clone, Copy)]
+pub(crate) struct Cx<L> {
+    pub re: L,
+    pub im: L,
+}
+
+impl<L: Lanes> Cx<L> {
+    /// |z|² = re·re + im·im.
+    #[inline(always)]
+    pub fn norm_sqr(self) -> L {
+        self.re.mul_add(self.re, self.im.mul(self.im))
+    }
+
+    /// z · o.
+    #[inline(always)]
+    pub fn mul(self, o: Self) -> Self {
+        Cx {
+            re: self.im.neg_mul_add(o.im, self.re.mul(o.re)),
+            im: self.im.mul_add(o.re, self.re.mul(o.im)),
+        }
+    }
+
+    /// z − f · p: the elimination's update.
+    #[inline(always)]
+    pub fn sub_mul(self, f: Self, p: Self) -> Self {
+        Cx {
+            re: f.im.mul_add(p.im, f.re.neg_mul_add(p.re, self.re)),
+            im: f.im.neg_mul_add(p.re, f.re.neg_mul_add(p.im, self.im)),
+        }
+    }
+
+    /// 1/z = (re, −im) / |z|², one division.
+    #[inline(always)]
+    pub fn inv(self) -> Self {
+        let r = L::splat(1.0).div(self.norm_sqr());
+        Cx {
+            re: self.re.mul(r),
+            im: self.im.neg().mul(r),
+        }
+    }
+
+    /// Lanes where z is exactly zero.
+    #[inline(always)]
+    pub fn is_zero(self) -> L::Mask {
+        let zero = L::splat(0.0);
+        L::and(self.re.eq(zero), self.im.eq(zero))
+    }
+
+    /// Lane-wise `m ? a : b`.
+    #[inline(always)]
+    pub fn select(m: L::Mask, a: Self, b: Self) -> Self {
+        Cx {
+            re: L::select(m, a.re, b.re),
+            im: L::select(m, a.im, b.im),
+        }
+    }
+}
+
+impl From<Complex<f64>> for Cx<f64> {
+    #[inline(always)]
+    fn from(z: Complex<f64>) -> Self {
+        Cx { re: z.re, im: z.im }
+    }
+}
+
+impl From<Cx<f64>> for Complex<f64> {
+    #[inline(always)]
+    fn from(z: Cx<f64>) -> Self {
+        Complex::new(z.re, z.im)
+    }
+}
+
+/// Solve A x = b in place in every lane by Gaussian elimination with partial pivoting (each
+/// lane takes the first row of largest |a_rk|² as its own pivot), `b` overwritten with x.
+/// False when a pivot is exactly zero in any lane. N ≤ 8.
+///
+/// Pivots are inverted once (one division each) and the back substitution multiplies by the
+/// stored inverses. Row interchanges are blends under the lanes' pivot masks (a plain swap
+/// when every lane agrees), so every index is a compile-time constant and the unrolled steps
+/// keep the matrix in registers where they can. A row whose multiplier is exactly zero in
+/// every lane is skipped (the models are sparse: the engine does not couple to the axles);
+/// where only some lanes are zero, those lanes keep their row unchanged, as the one-lane
+/// code does.
+#[inline(always)]
+pub(crate) fn solve_lockstep<L: Lanes, const N: usize>(
+    a: &mut [[Cx<L>; N]; N],
+    b: &mut [Cx<L>; N],
+) -> bool {
+    const { assert!(N <= 8, "solve_lockstep unrolls up to 8 DOFs") };
+    macro_rules! forward {
+        ($($k:literal)*) => {
+            $( if $k < N && !eliminate::<L, N, $k>(a, b) {
+                return false;
+            } )*
+        };
+    }
+    macro_rules! back {
+        ($($k:literal)*) => {
+            $( if $k < N {
+                substitute::<L, N, $k>(a, b);
+            } )*
+        };
+    }
+    forward!(0 1 2 3 4 5 6 7);
+    back!(7 6 5 4 3 2 1 0);
+    true
+}
+
+/// Elimination step K of [`solve_lockstep`]: pivot, invert, clear column K below row K.
+/// The pivot's inverse replaces a_KK (the substitution needs only the inverse).
+// Index loops on purpose: rows K and r are read and written together, and constant indices
+// are what lets the unrolled step address every element at compile time.
+#[allow(clippy::needless_range_loop)]
+#[inline(always)]
+fn eliminate<L: Lanes, const N: usize, const K: usize>(
+    a: &mut [[Cx<L>; N]; N],
+    b: &mut [Cx<L>; N],
+) -> bool {
+    let mut best = a[K][K].norm_sqr();
+    let mut p = L::splat(K as f64);
+    for r in K + 1..N {
+        let v = a[r][K].norm_sqr();
+        let take = v.gt(best);
+        best = L::select(take, v, best);
+        p = L::select(take, L::splat(r as f64), p);
+    }
+    if L::any(best.eq(L::splat(0.0))) {
+        return false;
+    }
+    if !L::all(p.eq(L::splat(K as f64))) {
+        // Each lane interchanges row K with its own pivot row.
+        for r in K + 1..N {
+            let m = p.eq(L::splat(r as f64));
+            if !L::any(m) {
+                continue;
+            }
+            for c in K..N {
+                let (x, y) = (a[K][c], a[r][c]);
+                a[K][c] = Cx::select(m, y, x);
+                a[r][c] = Cx::select(m, x, y);
+            }
+            let (x, y) = (b[K], b[r]);
+            b[K] = Cx::select(m, y, x);
+            b[r] = Cx::select(m, x, y);
+        }
+    }
+    let pivot_inv = a[K][K].inv();
+    a[K][K] = pivot_inv;
+    for r in K + 1..N {
+        let f = a[r][K].mul(pivot_inv);
+        let skip = f.is_zero();
+        if L::all(skip) {
+            continue;
+        }
+        if !L::any(skip) {
+            for c in K + 1..N {
+                a[r][c] = a[r][c].sub_mul(f, a[K][c]);
+            }
+            b[r] = b[r].sub_mul(f, b[K]);
+        } else {
+            for c in K + 1..N {
+                a[r][c] = Cx::select(skip, a[r][c], a[r][c].sub_mul(f, a[K][c]));
+            }
+            b[r] = Cx::select(skip, b[r], b[r].sub_mul(f, b[K]));
+        }
+    }
+    true
+}
+
+/// Back-substitution step K of [`solve_lockstep`]: x_K = (b_K − Σ_{c>K} a_Kc x_c) / a_KK,
+/// with a_KK already holding the pivot's inverse.
+#[inline(always)]
+fn substitute<L: Lanes, const N: usize, const K: usize>(a: &[[Cx<L>; N]; N], b: &mut [Cx<L>; N]) {
+    let mut s = b[K];
+    for c in K + 1..N {
+        s = s.sub_mul(a[K][c], b[c]);
+    }
+    b[K] = s.mul(a[K][K]);
+}
+
+/// Benchmark support (`benches/frf.rs`, `kernel/lockstep_6x6`): `MAX_WIDTH` 6×6 systems
+/// held in lane layout, solved in lockstep at the widest width the CPU has, so the kernel
+/// can be timed without the frequency response's assembly and output stages around it.
+#[doc(hidden)]
+#[derive(Clone)]
+pub struct LockstepKernel6 {
+    /// `a[i][j]` re and im for every lane, then `b[i]`: `(6·6 + 6) · 2 · MAX_WIDTH` values.
+    values: Vec<f64>,
+}
+
+const K6: usize = 6;
+
+impl LockstepKernel6 {
+    /// `MAX_WIDTH` systems, each a row-major 6×6 matrix and a right-hand side.
+    ///
+    /// # Panics
+    /// When the slices are not `MAX_WIDTH` systems of size 6.
+    pub fn new(a: &[Vec<Complex<f64>>], b: &[Vec<Complex<f64>>]) -> Self {
+        assert!(a.len() == MAX_WIDTH && b.len() == MAX_WIDTH);
+        let mut values = Vec::with_capacity((K6 * K6 + K6) * 2 * MAX_WIDTH);
+        for e in 0..K6 * K6 + K6 {
+            let at = |l: usize| {
+                if e < K6 * K6 {
+                    a[l][e]
+                } else {
+                    b[l][e - K6 * K6]
+                }
+            };
+            values.extend((0..MAX_WIDTH).map(|l| at(l).re));
+            values.extend((0..MAX_WIDTH).map(|l| at(l).im));
+        }
+        LockstepKernel6 { values }
+    }
+
+    /// Lanes solved per call.
+    pub fn width(&self) -> usize {
+        MAX_WIDTH
+    }
+
+    /// Load the systems and solve them; the first solution component of every lane summed
+    /// (so the work cannot be optimised away), `None` at a zero pivot.
+    pub fn solve(&self) -> Option<Complex<f64>> {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU has AVX-512F and FMA.
+            return unsafe { self.solve_avx512() };
+        }
+        self.solve_width::<f64>()
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f,fma")]
+    unsafe fn solve_avx512(&self) -> Option<Complex<f64>> {
+        self.solve_width::<Pair<Avx512>>()
+    }
+
+    /// Element `e` of lanes `g..g + L::WIDTH`.
+    #[inline(always)]
+    fn lane<L: Lanes>(&self, g: usize, e: usize) -> Cx<L> {
+        let at = |row: usize| &self.values[row * MAX_WIDTH + g..];
+        Cx {
+            re: L::load(at(2 * e)),
+            im: L::load(at(2 * e + 1)),
+        }
+    }
+
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn solve_width<L: Lanes>(&self) -> Option<Complex<f64>> {
+        let mut sum = Complex::new(0.0, 0.0);
+        for g in (0..MAX_WIDTH).step_by(L::WIDTH) {
+            // As `FrfEngine`'s assembly: written in full, so not zero-filled first.
+            let mut a = [[const { MaybeUninit::<Cx<L>>::uninit() }; K6]; K6];
+            let mut b = [const { MaybeUninit::<Cx<L>>::uninit() }; K6];
+            for i in 0..K6 {
+                for j in 0..K6 {
+                    a[i][j].write(self.lane(g, i * K6 + j));
+                }
+                b[i].write(self.lane(g, K6 * K6 + i));
+            }
+            // SAFETY: every element was written above; `[MaybeUninit<T>; N]` has the layout
+            // of `[T; N]`.
+            let (a, b) = unsafe {
+                (
+                    &mut *(&raw mut a).cast::<[[Cx<L>; K6]; K6]>(),
+                    &mut *(&raw mut b).cast::<[Cx<L>; K6]>(),
+                )
+            };
+            if !solve_lockstep(a, b) {
+                return None;
+            }
+            let (mut re, mut im) = ([0.0; MAX_WIDTH], [0.0; MAX_WIDTH]);
+            b[0].re.write(&mut re);
+            b[0].im.write(&mut im);
+            for l in 0..L::WIDTH {
+                sum += Complex::new(re[l], im[l]);
+            }
+        }
+        Some(sum)
+    }
+}
