@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use crate::linalg::lanes::{solve_lockstep, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
-use crate::linalg::solve_complex_in_place;
+use crate::linalg::solve_in_place;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Probe};
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
@@ -98,7 +98,30 @@ fn project<L: Lanes>(c: &[f64], order: u8, w: L, x: impl Fn(usize) -> Cx<L>) -> 
     y
 }
 
-/// Dispatch on the model size for the sizes solved unrolled, `None` above 8.
+/// `f()` compiled with hardware FMA where the CPU has it (else `mul_add` goes through
+/// libm, with the same bits). For the small projection steps; `f` must be inlined into the
+/// wrapper, which a closure called once is.
+#[inline(always)]
+fn with_fma<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "fma")]
+        fn fused<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has FMA.
+        return unsafe { fused(f) };
+    }
+    f()
+}
+
+/// Largest model the SIMD sweeps solve in lockstep (unrolled per size; each size up to
+/// here is a compiled copy, and the copies dominate the crate's build time). Larger models
+/// go point by point.
+const LOCKSTEP_MAX_DOF: usize = 6;
+
+/// Dispatch on the model size for the sizes solved unrolled, `None` above
+/// [`LOCKSTEP_MAX_DOF`].
 macro_rules! sized {
     ($n:expr, $N:ident => $e:expr) => {
         match $n {
@@ -108,8 +131,6 @@ macro_rules! sized {
             4 => { const $N: usize = 4; Some($e) }
             5 => { const $N: usize = 5; Some($e) }
             6 => { const $N: usize = 6; Some($e) }
-            7 => { const $N: usize = 7; Some($e) }
-            8 => { const $N: usize = 8; Some($e) }
             _ => None,
         }
     };
@@ -188,51 +209,44 @@ impl FrfEngine {
         f_hz: f64,
         ws: &'w mut Workspace,
     ) -> Result<&'w [Complex<f64>], SingularAt> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA.
-            return unsafe { self.displacements_fma(f_hz, ws) };
-        }
-        self.displacements_any(f_hz, ws)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    unsafe fn displacements_fma<'w>(
-        &self,
-        f_hz: f64,
-        ws: &'w mut Workspace,
-    ) -> Result<&'w [Complex<f64>], SingularAt> {
-        self.displacements_any(f_hz, ws)
-    }
-
-    #[inline(always)]
-    fn displacements_any<'w>(
-        &self,
-        f_hz: f64,
-        ws: &'w mut Workspace,
-    ) -> Result<&'w [Complex<f64>], SingularAt> {
-        let solved = sized!(self.n, N => self.solve_point::<N>(f_hz, ws))
-            .unwrap_or_else(|| self.solve_dynamic(f_hz, ws));
-        if !solved {
+        if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
         Ok(&ws.x)
     }
 
-    /// One point, n = N, through the one-lane lockstep solve; x into `ws.x`.
-    #[inline(always)]
-    fn solve_point<const N: usize>(&self, f_hz: f64, ws: &mut Workspace) -> bool {
-        let Some((_, x)) = self.solve_lanes::<f64, N>(&[f_hz]) else {
-            return false;
-        };
-        for (xi, v) in ws.x.iter_mut().zip(x) {
-            *xi = v.into();
+    /// Assemble and solve one point into `ws.x`; false at a zero pivot. One compiled copy
+    /// with hardware FMA and one without (the same bits): every one-point path calls this.
+    fn solve_point(&self, f_hz: f64, ws: &mut Workspace) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA.
+            return unsafe { self.solve_point_fma(f_hz, ws) };
         }
-        true
+        self.solve_point_plain(f_hz, ws)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    fn solve_point_fma(&self, f_hz: f64, ws: &mut Workspace) -> bool {
+        self.solve_point_any(f_hz, ws)
+    }
+
+    #[inline(never)]
+    fn solve_point_plain(&self, f_hz: f64, ws: &mut Workspace) -> bool {
+        self.solve_point_any(f_hz, ws)
+    }
+
+    /// The one-point paths use the general-n elimination over slices: a single point is
+    /// latency-bound, so the unrolled copies (one per size) would buy little and cost build
+    /// time. It performs the lockstep kernel's operations in the same order (tested).
+    #[inline(always)]
+    fn solve_point_any(&self, f_hz: f64, ws: &mut Workspace) -> bool {
+        self.solve_dynamic(f_hz, ws)
     }
 
     /// Assemble into `ws` and solve, any n.
+    #[inline(always)]
     fn solve_dynamic(&self, f_hz: f64, ws: &mut Workspace) -> bool {
         let n = self.n;
         let w = omega(f_hz);
@@ -253,7 +267,7 @@ impl FrfEngine {
             }
             ws.x[i] = Complex::new(self.load[i], 0.0);
         }
-        solve_complex_in_place(n, &mut ws.a, &mut ws.x)
+        solve_in_place(n, &mut ws.a, &mut ws.x)
     }
 
     /// Z and the load for the `L::WIDTH` points `fs`, one per lane, solved in lockstep;
@@ -309,37 +323,15 @@ impl FrfEngine {
         ws: &mut Workspace,
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA.
-            return unsafe { self.outputs_into_fma(f_hz, ws, out) };
+        if !self.solve_point(f_hz, ws) {
+            return Err(SingularAt { frequency_hz: f_hz });
         }
-        self.outputs_into_any(f_hz, ws, out)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    unsafe fn outputs_into_fma(
-        &self,
-        f_hz: f64,
-        ws: &mut Workspace,
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        self.outputs_into_any(f_hz, ws, out)
-    }
-
-    #[inline(always)]
-    fn outputs_into_any(
-        &self,
-        f_hz: f64,
-        ws: &mut Workspace,
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        let x = self.displacements_any(f_hz, ws)?;
-        let w = omega(f_hz);
-        for (o, (c, order)) in out.iter_mut().zip(&self.probes) {
-            *o = project(c, *order, w, |i| x[i].into()).into();
-        }
+        let project_all = |x: &[Complex<f64>], out: &mut [Complex<f64>]| {
+            for (o, (c, order)) in out.iter_mut().zip(&self.probes) {
+                *o = project(c, *order, omega(f_hz), |i| x[i].into()).into();
+            }
+        };
+        with_fma(|| project_all(&ws.x, out));
         Ok(())
     }
 
@@ -350,35 +342,11 @@ impl FrfEngine {
         index: usize,
         ws: &mut Workspace,
     ) -> Result<Complex<f64>, SingularAt> {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA.
-            return unsafe { self.output_fma(f_hz, index, ws) };
+        if !self.solve_point(f_hz, ws) {
+            return Err(SingularAt { frequency_hz: f_hz });
         }
-        self.output_any(f_hz, index, ws)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    unsafe fn output_fma(
-        &self,
-        f_hz: f64,
-        index: usize,
-        ws: &mut Workspace,
-    ) -> Result<Complex<f64>, SingularAt> {
-        self.output_any(f_hz, index, ws)
-    }
-
-    #[inline(always)]
-    fn output_any(
-        &self,
-        f_hz: f64,
-        index: usize,
-        ws: &mut Workspace,
-    ) -> Result<Complex<f64>, SingularAt> {
-        let x = self.displacements_any(f_hz, ws)?;
         let (c, order) = &self.probes[index];
-        Ok(project(c, *order, omega(f_hz), |i| x[i].into()).into())
+        Ok(with_fma(|| project(c, *order, omega(f_hz), |i| ws.x[i].into())).into())
     }
 
     /// All outputs at all `frequencies`: `result[point][output]`. See [`Self::sweep_into`].
@@ -397,8 +365,8 @@ impl FrfEngine {
     /// holds no meaning.
     ///
     /// Points are independent, so the sweep splits across rayon's threads in chunks. Inside
-    /// a chunk, systems of up to 8 DOFs are solved [`Lanes::WIDTH`] points at a time in
-    /// lockstep (one point per SIMD lane: 8 with AVX-512, 4 with AVX2), which hides the
+    /// a chunk, systems of up to [`LOCKSTEP_MAX_DOF`] DOFs are solved 16 points at a time with AVX-512 (two
+    /// 8-lane groups interleaved) or 8 with AVX2, one point per SIMD lane, which hides the
     /// latency of the serial elimination. Every lane performs exactly the operations of
     /// [`FrfEngine::outputs_into`], so each point's numbers are bit-for-bit those of the
     /// one-point path, whatever the grouping, thread count or SIMD width.
@@ -435,52 +403,40 @@ impl FrfEngine {
     /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
     fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         #[cfg(target_arch = "x86_64")]
-        {
+        if self.n <= LOCKSTEP_MAX_DOF {
             use std::arch::is_x86_feature_detected as has;
-            if self.n <= 8 && has!("avx512f") && has!("fma") {
+            if has!("avx512f") && has!("fma") {
                 // SAFETY: the CPU has AVX-512F and FMA.
                 return unsafe { self.sweep_chunk_avx512(fs, out) };
             }
-            if self.n <= 8 && has!("avx2") && has!("fma") {
+            if has!("avx2") && has!("fma") {
                 // SAFETY: the CPU has AVX2 and FMA.
                 return unsafe { self.sweep_chunk_avx2(fs, out) };
             }
-            if has!("fma") {
-                // SAFETY: the CPU has FMA.
-                return unsafe { self.sweep_chunk_fma(fs, out) };
-            }
         }
-        self.sweep_sized::<f64>(fs, out)
+        self.sweep_points(fs, out)
+    }
+
+    /// Point by point through [`FrfEngine::outputs_into`].
+    fn sweep_points(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
+        let mut ws = self.workspace();
+        let no = self.probes.len();
+        for (i, &f) in fs.iter().enumerate() {
+            self.outputs_into(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
+        }
+        Ok(())
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,fma")]
-    unsafe fn sweep_chunk_avx512(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
+    fn sweep_chunk_avx512(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         self.sweep_sized::<Pair<Avx512>>(fs, out)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn sweep_chunk_avx2(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
+    fn sweep_chunk_avx2(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         self.sweep_sized::<Pair<Avx2>>(fs, out)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    unsafe fn sweep_chunk_fma(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        self.sweep_sized::<f64>(fs, out)
     }
 
     #[inline(always)]
@@ -489,14 +445,8 @@ impl FrfEngine {
         fs: &[f64],
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
-        sized!(self.n, N => self.sweep_lanes::<L, N>(fs, out)).unwrap_or_else(|| {
-            let mut ws = self.workspace();
-            let no = self.probes.len();
-            for (i, &f) in fs.iter().enumerate() {
-                self.outputs_into_any(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
-            }
-            Ok(())
-        })
+        sized!(self.n, N => self.sweep_lanes::<L, N>(fs, out))
+            .unwrap_or_else(|| self.sweep_points(fs, out))
     }
 
     /// Groups of `L::WIDTH` points in lockstep; a short last group is padded with copies of
@@ -526,26 +476,10 @@ impl FrfEngine {
                 ok
             };
             if !solved {
-                for (l, &f) in fs[start..start + take].iter().enumerate() {
-                    self.outputs_one::<N>(f, &mut dest[l * no..(l + 1) * no])?;
-                }
+                self.sweep_points(&fs[start..start + take], dest)?;
             }
         }
         Ok(())
-    }
-
-    /// [`FrfEngine::outputs_into`] for one point, n = N.
-    #[inline(always)]
-    fn outputs_one<const N: usize>(
-        &self,
-        f_hz: f64,
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        if self.outputs_lanes::<f64, N>(&[f_hz], out) {
-            Ok(())
-        } else {
-            Err(SingularAt { frequency_hz: f_hz })
-        }
     }
 
     /// Every output at the `L::WIDTH` points `fs` into `out` (point-major); false when any
@@ -622,19 +556,7 @@ mod tests {
         }
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    fn sweep_avx2<L: Lanes>(e: &FrfEngine, fs: &[f64], out: &mut [Complex<f64>]) -> bool {
-        e.sweep_sized::<L>(fs, out).is_ok()
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,fma")]
-    fn sweep_avx512<L: Lanes>(e: &FrfEngine, fs: &[f64], out: &mut [Complex<f64>]) -> bool {
-        e.sweep_sized::<L>(fs, out).is_ok()
-    }
-
-    /// Every lane width this CPU can run — not only the widest, which `sweep` picks — gives
+    /// Every SIMD path this CPU can run — not only the widest, which `sweep` picks — gives
     /// the one-point path's bits, with a ragged last group and a damping-rate switch.
     #[test]
     fn every_lane_width_matches_the_one_point_path() {
@@ -659,27 +581,19 @@ mod tests {
                     }
                 };
                 let mut got = vec![Complex::new(0.0, 0.0); freqs.len() * no];
-                assert!(e.sweep_sized::<f64>(&freqs, &mut got).is_ok());
+                assert!(e.sweep_points(&freqs, &mut got).is_ok());
                 same(&got, "1 lane");
-                assert!(e.sweep_sized::<Pair<f64>>(&freqs, &mut got).is_ok());
-                same(&got, "2 lanes");
                 #[cfg(target_arch = "x86_64")]
                 {
                     use std::arch::is_x86_feature_detected as has;
                     if has!("avx2") && has!("fma") {
                         // SAFETY: the CPU has AVX2 and FMA.
-                        assert!(unsafe { sweep_avx2::<Avx2>(&e, &freqs, &mut got) });
-                        same(&got, "AVX2");
-                        // SAFETY: as above.
-                        assert!(unsafe { sweep_avx2::<Pair<Avx2>>(&e, &freqs, &mut got) });
+                        assert!(unsafe { e.sweep_chunk_avx2(&freqs, &mut got) }.is_ok());
                         same(&got, "2 × AVX2");
                     }
                     if has!("avx512f") && has!("fma") {
                         // SAFETY: the CPU has AVX-512F and FMA.
-                        assert!(unsafe { sweep_avx512::<Avx512>(&e, &freqs, &mut got) });
-                        same(&got, "AVX-512");
-                        // SAFETY: as above.
-                        assert!(unsafe { sweep_avx512::<Pair<Avx512>>(&e, &freqs, &mut got) });
+                        assert!(unsafe { e.sweep_chunk_avx512(&freqs, &mut got) }.is_ok());
                         same(&got, "2 × AVX-512");
                     }
                 }

@@ -451,11 +451,25 @@ pub(crate) fn solve_lockstep<L: Lanes, const N: usize>(
     true
 }
 
+/// `for $i in $lo..$hi { $body }` written out for each of 0..8 (the bounds are compile-time
+/// constants here), so the steps are straight-line code with constant indices: LLVM's own
+/// unroller stops short of the 16-lane bodies.
+macro_rules! unrolled {
+    ($i:ident in $lo:expr, $hi:expr => $body:block) => {
+        unrolled!(@ $i, $lo, $hi, $body, 0 1 2 3 4 5 6 7)
+    };
+    (@ $i:ident, $lo:expr, $hi:expr, $body:block, $($n:literal)*) => {
+        $( {
+            let $i: usize = $n;
+            if $i >= $lo && $i < $hi $body
+        } )*
+    };
+}
+
 /// Elimination step K of [`solve_lockstep`]: pivot, invert, clear column K below row K.
 /// The pivot's inverse replaces a_KK (the substitution needs only the inverse).
-// Index loops on purpose: rows K and r are read and written together, and constant indices
-// are what lets the unrolled step address every element at compile time.
-#[allow(clippy::needless_range_loop)]
+// `r in K + 1, N` reads as the range it replaces.
+#[allow(clippy::int_plus_one)]
 #[inline(always)]
 fn eliminate<L: Lanes, const N: usize, const K: usize>(
     a: &mut [[Cx<L>; N]; N],
@@ -463,63 +477,60 @@ fn eliminate<L: Lanes, const N: usize, const K: usize>(
 ) -> bool {
     let mut best = a[K][K].norm_sqr();
     let mut p = L::splat(K as f64);
-    for r in K + 1..N {
+    unrolled!(r in K + 1, N => {
         let v = a[r][K].norm_sqr();
         let take = v.gt(best);
         best = L::select(take, v, best);
         p = L::select(take, L::splat(r as f64), p);
-    }
+    });
     if L::any(best.eq(L::splat(0.0))) {
         return false;
     }
     if !L::all(p.eq(L::splat(K as f64))) {
         // Each lane interchanges row K with its own pivot row.
-        for r in K + 1..N {
+        unrolled!(r in K + 1, N => {
             let m = p.eq(L::splat(r as f64));
-            if !L::any(m) {
-                continue;
+            if L::any(m) {
+                unrolled!(c in K, N => {
+                    let (x, y) = (a[K][c], a[r][c]);
+                    a[K][c] = Cx::select(m, y, x);
+                    a[r][c] = Cx::select(m, x, y);
+                });
+                let (x, y) = (b[K], b[r]);
+                b[K] = Cx::select(m, y, x);
+                b[r] = Cx::select(m, x, y);
             }
-            for c in K..N {
-                let (x, y) = (a[K][c], a[r][c]);
-                a[K][c] = Cx::select(m, y, x);
-                a[r][c] = Cx::select(m, x, y);
-            }
-            let (x, y) = (b[K], b[r]);
-            b[K] = Cx::select(m, y, x);
-            b[r] = Cx::select(m, x, y);
-        }
+        });
     }
     let pivot_inv = a[K][K].inv();
     a[K][K] = pivot_inv;
-    for r in K + 1..N {
+    unrolled!(r in K + 1, N => {
         let f = a[r][K].mul(pivot_inv);
         let skip = f.is_zero();
-        if L::all(skip) {
-            continue;
-        }
         if !L::any(skip) {
-            for c in K + 1..N {
+            unrolled!(c in K + 1, N => {
                 a[r][c] = a[r][c].sub_mul(f, a[K][c]);
-            }
+            });
             b[r] = b[r].sub_mul(f, b[K]);
-        } else {
-            for c in K + 1..N {
+        } else if !L::all(skip) {
+            unrolled!(c in K + 1, N => {
                 a[r][c] = Cx::select(skip, a[r][c], a[r][c].sub_mul(f, a[K][c]));
-            }
+            });
             b[r] = Cx::select(skip, b[r], b[r].sub_mul(f, b[K]));
         }
-    }
+    });
     true
 }
 
 /// Back-substitution step K of [`solve_lockstep`]: x_K = (b_K − Σ_{c>K} a_Kc x_c) / a_KK,
 /// with a_KK already holding the pivot's inverse.
+#[allow(clippy::int_plus_one)]
 #[inline(always)]
 fn substitute<L: Lanes, const N: usize, const K: usize>(a: &[[Cx<L>; N]; N], b: &mut [Cx<L>; N]) {
     let mut s = b[K];
-    for c in K + 1..N {
+    unrolled!(c in K + 1, N => {
         s = s.sub_mul(a[K][c], b[c]);
-    }
+    });
     b[K] = s.mul(a[K][K]);
 }
 

@@ -7,7 +7,9 @@ pub(crate) mod lanes;
 
 pub use lanes::LockstepKernel6;
 
-use lanes::{solve_lockstep, Cx};
+#[cfg(test)]
+use lanes::solve_lockstep;
+use lanes::Cx;
 
 /// Eigenpairs of K φ = λ M φ, λ ascending, φ normalised to φᵀ M φ = 1.
 #[derive(Clone, Debug)]
@@ -74,11 +76,9 @@ pub fn kinetic_energy_shares(mass: &DMatrix<f64>, phi: &[Complex<f64>]) -> Vec<f
 /// the generic decomposition's allocation and permutation bookkeeping cost more than the
 /// arithmetic; this loop allocates nothing and eliminates the right-hand side alongside.
 ///
-/// Sizes up to 8 run [`lanes::solve_lockstep`] with one lane, specialised on n at compile
-/// time (fully unrolled, no bounds checks); larger sizes run the same operations in the same
-/// order over slices, so the result does not depend on which path ran. Both use fused
-/// multiply-adds: in hardware where the CPU has FMA, else through libm, with the same bits.
-#[inline]
+/// It performs the operations of [`lanes::solve_lockstep`] (the SIMD kernel the frequency
+/// sweeps use) in the same order, fused multiply-adds included — in hardware where the CPU
+/// has FMA, else through libm, with the same bits.
 pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     debug_assert_eq!(a.len(), n * n);
     debug_assert_eq!(b.len(), n);
@@ -87,49 +87,33 @@ pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex
         // SAFETY: the CPU has FMA.
         return unsafe { solve_fma(n, a, b) };
     }
-    solve_any(n, a, b)
+    solve_plain(n, a, b)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma")]
-unsafe fn solve_fma(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+fn solve_fma(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+    solve_any(n, a, b)
+}
+
+/// The same code without hardware FMA (one compiled copy, not one per caller).
+#[inline(never)]
+fn solve_plain(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     solve_any(n, a, b)
 }
 
 #[inline(always)]
 fn solve_any(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    match n {
-        0 => true,
-        1 => solve_fixed::<1>(a, b),
-        2 => solve_fixed::<2>(a, b),
-        3 => solve_fixed::<3>(a, b),
-        4 => solve_fixed::<4>(a, b),
-        5 => solve_fixed::<5>(a, b),
-        6 => solve_fixed::<6>(a, b),
-        7 => solve_fixed::<7>(a, b),
-        8 => solve_fixed::<8>(a, b),
-        _ => solve_dynamic(n, a, b),
+    if n == 0 {
+        return true;
     }
+    solve_in_place(n, a, b)
 }
 
-/// [`solve_complex_in_place`] for n = N known at compile time.
+/// [`lanes::solve_lockstep`]'s operations, one lane, for any n, over row-major slices
+/// (inlined into callers compiled with or without FMA).
 #[inline(always)]
-fn solve_fixed<const N: usize>(a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    let mut am: [[Cx<f64>; N]; N] =
-        std::array::from_fn(|i| std::array::from_fn(|j| a[i * N + j].into()));
-    let mut bm: [Cx<f64>; N] = std::array::from_fn(|i| b[i].into());
-    if !solve_lockstep(&mut am, &mut bm) {
-        return false;
-    }
-    for (bi, x) in b.iter_mut().zip(bm) {
-        *bi = x.into();
-    }
-    true
-}
-
-/// [`lanes::solve_lockstep`]'s operations, one lane, for any n, over row-major slices.
-#[inline(always)]
-fn solve_dynamic(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+pub(crate) fn solve_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     let at = |a: &[Complex<f64>], i: usize, j: usize| -> Cx<f64> { a[i * n + j].into() };
     for k in 0..n {
         let mut p = k;
@@ -203,10 +187,20 @@ mod tests {
         }
     }
 
-    /// The size-specialised solves do exactly what the general loop does.
+    /// The slice solve does exactly what one lane of the unrolled lockstep kernel does.
     #[test]
-    fn fixed_sizes_match_the_general_loop_bit_for_bit() {
-        for n in 1..=9 {
+    fn slice_solve_matches_the_lockstep_kernel_bit_for_bit() {
+        fn lockstep<const N: usize>(a: &[Complex<f64>], b: &mut [Complex<f64>]) -> bool {
+            let mut am: [[Cx<f64>; N]; N] =
+                std::array::from_fn(|i| std::array::from_fn(|j| a[i * N + j].into()));
+            let mut bm: [Cx<f64>; N] = std::array::from_fn(|i| b[i].into());
+            let ok = solve_lockstep(&mut am, &mut bm);
+            for (bi, x) in b.iter_mut().zip(bm) {
+                *bi = x.into();
+            }
+            ok
+        }
+        for n in 1..=8 {
             for seed in 0..20u64 {
                 let mut s = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ n as u64;
                 let mut next = || {
@@ -223,9 +217,18 @@ mod tests {
                 let a: Vec<_> = (0..n * n).map(|_| Complex::new(next(), next())).collect();
                 let b: Vec<_> = (0..n).map(|_| Complex::new(next(), next())).collect();
                 let (mut a1, mut b1) = (a.clone(), b.clone());
-                let (mut a2, mut b2) = (a.clone(), b.clone());
+                let mut b2 = b.clone();
                 let ok1 = solve_complex_in_place(n, &mut a1, &mut b1);
-                let ok2 = solve_dynamic(n, &mut a2, &mut b2);
+                let ok2 = match n {
+                    1 => lockstep::<1>(&a, &mut b2),
+                    2 => lockstep::<2>(&a, &mut b2),
+                    3 => lockstep::<3>(&a, &mut b2),
+                    4 => lockstep::<4>(&a, &mut b2),
+                    5 => lockstep::<5>(&a, &mut b2),
+                    6 => lockstep::<6>(&a, &mut b2),
+                    7 => lockstep::<7>(&a, &mut b2),
+                    _ => lockstep::<8>(&a, &mut b2),
+                };
                 assert_eq!(ok1, ok2);
                 if ok1 {
                     for (x, y) in b1.iter().zip(&b2) {
