@@ -87,6 +87,7 @@ point = best_ns("frf", "outputs_into_1thread") / N       # ns per point, one poi
 sweep_all = best_ns("frf", "sweep_all_threads") / N
 sweep_one = best_ns("frf", "sweep_1thread_pool") / N
 one = best_ns("frf", "sweep_into_1thread_pool") / N      # the 1-thread figure compared
+flat_all = best_ns("frf", "sweep_into_all_threads") / N
 scalar_raw = best_ns("kernel", "solve_complex_6x6")
 copy = best_ns("kernel", "copy_only_6x6")
 scalar = scalar_raw - copy
@@ -130,6 +131,7 @@ peak_used = max(peak_measured, peak)
 measured_bound_ns = flops / peak_used * 1e9
 print(f"machine: {os.environ['MODEL']}, {mhz:.0f} MHz; Rust figures are criterion's fastest sample")
 row("Rust sweep_into, 1-thread rayon pool (flat buffer)", f"{one / 1e3:8.4f} us/point  ({1e9 / one:12.0f} points/s; mean {one_mean / 1e3:.4f})")
+row("Rust sweep_into, rayon global pool (all threads)", f"{flat_all / 1e3:8.4f} us/point  ({1e9 / flat_all:12.0f} points/s)")
 row("Rust sweep (Vec<Vec<_>>), 1-thread rayon pool", f"{sweep_one / 1e3:8.4f} us/point  ({1e9 / sweep_one:12.0f} points/s)")
 row("Rust sweep (Vec<Vec<_>>), rayon global pool (all threads)", f"{sweep_all / 1e3:8.4f} us/point  ({1e9 / sweep_all:12.0f} points/s)")
 row("Rust outputs_into loop, one point at a time", f"{point / 1e3:8.4f} us/point  ({1e9 / point:12.0f} points/s)")

@@ -4,8 +4,9 @@
 //!   linearly spaced points 0.5–100 Hz on the calling thread (throughput in points/s).
 //! * `frf/sweep_all_threads`: `FrfEngine::sweep` over the same points on rayon's global pool.
 //! * `frf/sweep_1thread_pool`: the same sweep inside a 1-thread rayon pool.
-//! * `frf/sweep_into_1thread_pool`: `FrfEngine::sweep_into` (caller-owned flat buffer) in a
-//!   1-thread pool: the lockstep path without the `Vec<Vec<_>>` of `sweep`.
+//! * `frf/sweep_into_all_threads`, `frf/sweep_into_1thread_pool`: `FrfEngine::sweep_into`
+//!   (caller-owned flat buffer) on the global pool and in a 1-thread pool: the lockstep path
+//!   without the `Vec<Vec<_>>` of `sweep`.
 //! * `kernel/solve_complex_6x6`: `linalg::solve_complex_in_place` on a fixed 6×6 complex
 //!   matrix (Z at 10 Hz), including the 36 + 6 element copy that restores the inputs;
 //!   `kernel/copy_only_6x6` times that copy alone.
@@ -121,6 +122,15 @@ fn bench_frf(c: &mut Criterion) {
     });
     g.bench_function("sweep_1thread_pool", |b| {
         b.iter(|| pool1.install(|| black_box(engine.sweep(black_box(&freqs)).expect("sweep"))))
+    });
+    g.bench_function("sweep_into_all_threads", |b| {
+        let mut out = vec![Complex::new(0.0, 0.0); POINTS * engine.output_count()];
+        b.iter(|| {
+            engine
+                .sweep_into(black_box(&freqs), &mut out)
+                .expect("sweep_into");
+            black_box(out[0])
+        })
     });
     g.bench_function("sweep_into_1thread_pool", |b| {
         let mut out = vec![Complex::new(0.0, 0.0); POINTS * engine.output_count()];
