@@ -365,10 +365,11 @@ impl FrfEngine {
     /// holds no meaning.
     ///
     /// Points are independent, so the sweep splits across rayon's threads in chunks. Inside
-    /// a chunk, systems of up to [`LOCKSTEP_MAX_DOF`] DOFs are solved 16 points at a time with AVX-512 (two
-    /// 8-lane groups interleaved) or 8 with AVX2, one point per SIMD lane, which hides the
-    /// latency of the serial elimination. Every lane performs exactly the operations of
-    /// [`FrfEngine::outputs_into`], so each point's numbers are bit-for-bit those of the
+    /// a chunk, systems of up to 6 DOFs (`LOCKSTEP_MAX_DOF`) are solved 16 points at a time
+    /// with AVX-512 (two 8-lane groups interleaved) or 8 with AVX2, one point per SIMD lane,
+    /// which hides the latency of the serial elimination; larger ones point by point. Every
+    /// lane performs exactly the operations of [`FrfEngine::outputs_into`], so each point's
+    /// numbers are bit-for-bit those of the
     /// one-point path, whatever the grouping, thread count or SIMD width.
     ///
     /// # Panics

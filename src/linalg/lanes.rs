@@ -3,12 +3,12 @@
 //!
 //! A frequency sweep solves the same 6×6 pattern thousands of times. One solve alone is
 //! latency-bound (each pivot waits on the one before), so the sweep gives each SIMD lane its
-//! own frequency point and runs [`solve_lockstep`] on [`Lanes::WIDTH`] points at once: 8 with
-//! AVX-512, 4 with AVX2, 1 for the scalar path. Every lane performs, in the same order, the
-//! operations the one-lane instance performs — IEEE add, subtract, multiply, divide and fused
-//! multiply-add, each correctly rounded — so a point's result has the same bits whichever
-//! width solved it, and on any machine (the scalar `f64::mul_add` is the same fused
-//! operation, in hardware or in libm).
+//! own frequency point and runs [`solve_lockstep`] on [`Lanes::WIDTH`] points at once: 16
+//! with AVX-512 (`Pair<Avx512>`: two registers interleaved), 8 with AVX2. Every lane performs,
+//! in the same order, the operations the one-point path (`linalg::solve_in_place`, over
+//! slices) performs — IEEE multiply, divide and fused multiply-add, each correctly rounded —
+//! so a point's result has the same bits whichever width solved it, and on any machine (the
+//! scalar `f64::mul_add` is the same fused operation, in hardware or in libm).
 
 use std::mem::MaybeUninit;
 

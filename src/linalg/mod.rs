@@ -76,7 +76,7 @@ pub fn kinetic_energy_shares(mass: &DMatrix<f64>, phi: &[Complex<f64>]) -> Vec<f
 /// the generic decomposition's allocation and permutation bookkeeping cost more than the
 /// arithmetic; this loop allocates nothing and eliminates the right-hand side alongside.
 ///
-/// It performs the operations of [`lanes::solve_lockstep`] (the SIMD kernel the frequency
+/// It performs the operations of `lanes::solve_lockstep` (the SIMD kernel the frequency
 /// sweeps use) in the same order, fused multiply-adds included — in hardware where the CPU
 /// has FMA, else through libm, with the same bits.
 pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
