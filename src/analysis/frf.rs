@@ -7,7 +7,7 @@ use std::mem::MaybeUninit;
 use nalgebra::{Complex, DVector};
 use rayon::prelude::*;
 
-use crate::linalg::lanes::{solve_lockstep, Cx, Lanes, MAX_WIDTH};
+use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
 use crate::linalg::solve_in_place;
@@ -96,23 +96,6 @@ fn project<L: Lanes>(c: &[f64], order: u8, w: L, x: impl Fn(usize) -> Cx<L>) -> 
         };
     }
     y
-}
-
-/// `f()` compiled with hardware FMA where the CPU has it (else `mul_add` goes through
-/// libm, with the same bits). For the small projection steps; `f` must be inlined into the
-/// wrapper, which a closure called once is.
-#[inline(always)]
-fn with_fma<R>(f: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        #[target_feature(enable = "fma")]
-        fn fused<R>(f: impl FnOnce() -> R) -> R {
-            f()
-        }
-        // SAFETY: the CPU has FMA.
-        return unsafe { fused(f) };
-    }
-    f()
 }
 
 /// Largest model the SIMD sweeps solve in lockstep (unrolled per size; each size up to
@@ -215,34 +198,12 @@ impl FrfEngine {
         Ok(&ws.x)
     }
 
-    /// Assemble and solve one point into `ws.x`; false at a zero pivot. One compiled copy
-    /// with hardware FMA and one without (the same bits): every one-point path calls this.
+    /// Assemble and solve one point into `ws.x`; false at a zero pivot. Every one-point path
+    /// calls this. It uses the general-n elimination over slices: a single point is
+    /// latency-bound, so unrolled copies (one per size) would buy little and cost build time.
+    /// It performs the lockstep kernel's operations in the same order (tested).
     fn solve_point(&self, f_hz: f64, ws: &mut Workspace) -> bool {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("fma") {
-            // SAFETY: the CPU has FMA.
-            return unsafe { self.solve_point_fma(f_hz, ws) };
-        }
-        self.solve_point_plain(f_hz, ws)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma")]
-    fn solve_point_fma(&self, f_hz: f64, ws: &mut Workspace) -> bool {
-        self.solve_point_any(f_hz, ws)
-    }
-
-    #[inline(never)]
-    fn solve_point_plain(&self, f_hz: f64, ws: &mut Workspace) -> bool {
-        self.solve_point_any(f_hz, ws)
-    }
-
-    /// The one-point paths use the general-n elimination over slices: a single point is
-    /// latency-bound, so the unrolled copies (one per size) would buy little and cost build
-    /// time. It performs the lockstep kernel's operations in the same order (tested).
-    #[inline(always)]
-    fn solve_point_any(&self, f_hz: f64, ws: &mut Workspace) -> bool {
-        self.solve_dynamic(f_hz, ws)
+        with_fma(|| self.solve_dynamic(f_hz, ws))
     }
 
     /// Assemble into `ws` and solve, any n.

@@ -342,6 +342,23 @@ mod x86 {
     }
 }
 
+/// `f()` compiled with hardware FMA where the CPU has it (else `mul_add` goes through
+/// libm, with the same bits). `f` is inlined into the FMA-enabled wrapper (a closure called
+/// once is), so every `mul_add` in it becomes one instruction.
+#[inline(always)]
+pub(crate) fn with_fma<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        #[target_feature(enable = "fma")]
+        fn fused<R>(f: impl FnOnce() -> R) -> R {
+            f()
+        }
+        // SAFETY: the CPU has FMA.
+        return unsafe { fused(f) };
+    }
+    f()
+}
+
 /// A complex number per lane.
 #[derive(Clone, Copy)]
 pub(crate) struct Cx<L> {

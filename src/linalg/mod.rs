@@ -82,32 +82,7 @@ pub fn kinetic_energy_shares(mass: &DMatrix<f64>, phi: &[Complex<f64>]) -> Vec<f
 pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
     debug_assert_eq!(a.len(), n * n);
     debug_assert_eq!(b.len(), n);
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("fma") {
-        // SAFETY: the CPU has FMA.
-        return unsafe { solve_fma(n, a, b) };
-    }
-    solve_plain(n, a, b)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-fn solve_fma(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    solve_any(n, a, b)
-}
-
-/// The same code without hardware FMA (one compiled copy, not one per caller).
-#[inline(never)]
-fn solve_plain(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    solve_any(n, a, b)
-}
-
-#[inline(always)]
-fn solve_any(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    if n == 0 {
-        return true;
-    }
-    solve_in_place(n, a, b)
+    lanes::with_fma(|| solve_in_place(n, a, b))
 }
 
 /// [`lanes::solve_lockstep`]'s operations, one lane, for any n, over row-major slices
