@@ -8,7 +8,39 @@ use std::f64::consts::PI;
 use nalgebra::DMatrix;
 
 use crate::model::{Attachment, DampingCase, Network};
-use crate::study::{BouncePitchEstimate, DecoupledEstimate};
+
+/// A decoupled single-DOF estimate (eqs 3.3(2)–(7), 3.4(3)–(7)): the named bodies' total mass
+/// bouncing on the named connectors, everything else held fixed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DecoupledEstimate {
+    /// Name (`front_axle_hop` …).
+    pub name: String,
+    /// Bodies whose masses are summed.
+    pub bodies: Vec<usize>,
+    /// Connectors whose rates are summed.
+    pub connectors: Vec<usize>,
+    /// A connector whose critical viscous rate to report (A.3: V3 crit), the others' rates kept.
+    pub critical_for: Option<usize>,
+    /// Where the thesis gives it.
+    pub source: String,
+}
+
+/// A two-DOF bounce/pitch estimate (A.2.3, A.2.4): one rigid body (with extra masses lumped
+/// into its bounce mass) on the named connectors, their other ends held fixed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BouncePitchEstimate {
+    /// Name (`engine_on_mounts` …).
+    pub name: String,
+    /// The rigid body whose stations and pitch inertia are used.
+    pub body: usize,
+    /// Bodies whose masses are added to the bounce mass (no pitch inertia: the thesis's
+    /// "one lumped body" of A.2.4 gives none).
+    pub add_masses: Vec<usize>,
+    /// Connectors with one end on `body`.
+    pub connectors: Vec<usize>,
+    /// Where the thesis gives it.
+    pub source: String,
+}
 
 /// A decoupled single-DOF estimate.
 #[derive(Clone, Debug, PartialEq)]

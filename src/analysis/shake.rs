@@ -7,7 +7,20 @@ use crate::analysis::frf::{FrfEngine, SingularAt};
 use crate::analysis::modes::{undamped_modes, UndampedMode};
 use crate::analysis::peaks::band_maximum;
 use crate::model::{DampingCase, Model, Network, Probe};
-use crate::study::ReductionBand;
+
+/// Where a Table 5.2 row looks for its peak.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReductionBand {
+    /// A fixed band, Hz.
+    Fixed(f64, f64),
+    /// ±`relative` around the undamped mode with the largest share of `dof`.
+    AroundMode {
+        /// DOF name.
+        dof: String,
+        /// Relative half-width.
+        relative: f64,
+    },
+}
 
 /// A.2.6: m7 = w_r² m1 / (w_m² − w_r²), the foundation mass that turns a mass m1's
 /// frequency on a rigid foundation w_r into w_m by Den Hartog's factor √((m1 + m7)/m7)

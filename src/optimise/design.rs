@@ -160,7 +160,7 @@ impl<'a> DesignSpace<'a> {
 fn set_damping_factor(
     net: &Network,
     case: &mut DampingCase,
-    est: &crate::study::DecoupledEstimate,
+    est: &crate::analysis::decoupled::DecoupledEstimate,
     varied: &[usize],
     eta: f64,
 ) {

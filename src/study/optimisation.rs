@@ -9,7 +9,7 @@ use toml::Spanned;
 
 use super::error::{Locator, StudyError};
 use super::grid::check_band;
-use super::DecoupledEstimate;
+use crate::analysis::decoupled::DecoupledEstimate;
 use crate::model::{Network, Probe};
 
 type Result<T> = std::result::Result<T, StudyError>;

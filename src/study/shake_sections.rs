@@ -66,27 +66,13 @@ pub struct ModeRow {
     pub damped_coupled: String,
 }
 
-/// Where a Table 5.2 row looks for its peak.
-#[derive(Clone, Debug, PartialEq)]
-pub enum ReductionBand {
-    /// A fixed band, Hz.
-    Fixed(f64, f64),
-    /// ±`relative` around the undamped mode with the largest share of `dof`.
-    AroundMode {
-        /// DOF name.
-        dof: String,
-        /// Relative half-width.
-        relative: f64,
-    },
-}
-
 /// One row of a Table 5.2-style comparison.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReductionRow {
     /// Row label.
     pub mode: String,
     /// Band.
-    pub band: ReductionBand,
+    pub band: crate::analysis::shake::ReductionBand,
     /// The thesis's theoretical column.
     pub theoretical: String,
     /// The thesis's experimental column.

@@ -9,11 +9,11 @@ use toml::Spanned;
 
 use super::schema::{self, Parallel, ShapeSpec};
 use super::shake_sections::{
-    Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionBand, ReductionRow,
-    ShakeSections, StiffnessFit,
+    Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };
 use super::validate::{span, Result, Validator};
 use super::Study;
+use crate::analysis::shake::ReductionBand;
 use crate::model::flexible::free_free_beta;
 use crate::model::{
     Beam, BeamElement, BendingMode, BodyKind, DampingCase, FlexibleBody, MassForm, ModalBody,
