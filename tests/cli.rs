@@ -3,33 +3,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_optimise"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    assert!(
-        o.stderr.is_empty() || o.status.success(),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-    )
-}
-
-fn header(path: &std::path::Path) -> String {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .next()
-        .unwrap()
-        .to_string()
-}
+use common::{header, optimise};
 
 fn rows(path: &std::path::Path) -> Vec<csv::StringRecord> {
     csv::Reader::from_path(path)
@@ -44,8 +18,8 @@ fn six_dof_study_writes_the_contracted_files() {
     let dir = common::scratch_dir("cli_six_dof");
     let out = dir.to_str().unwrap();
     for cmd in ["modes", "summary", "frf"] {
-        let (code, stdout) = run(&[cmd, "studies/hillman_minx_1968.toml", "--out", out]);
-        assert_eq!(code, 0, "{cmd}: {stdout}");
+        let run = optimise(&[cmd, "studies/hillman_minx_1968.toml", "--out", out]);
+        assert_eq!(run.code, 0, "{cmd}: {}", run.stderr);
     }
     assert!(header(&dir.join("modes.csv"))
         .starts_with("case,mode,undamped_hz,damped_hz,damping_ratio,dominant_dof"));
@@ -105,7 +79,7 @@ fn six_dof_study_writes_the_contracted_files() {
 #[test]
 fn grid_option_replaces_the_study_grid() {
     let dir = common::scratch_dir("cli_grid");
-    let (code, _) = run(&[
+    let run = optimise(&[
         "frf",
         "studies/quarter_car_a3.toml",
         "--out",
@@ -113,7 +87,7 @@ fn grid_option_replaces_the_study_grid() {
         "--grid",
         "0.5:20:40",
     ]);
-    assert_eq!(code, 0);
+    assert_eq!(run.code, 0, "{}", run.stderr);
     let r = rows(&dir.join("frf.csv"));
     assert_eq!(r.len(), 5 * 3 * 40);
     assert_eq!(&r[0][2], "0.5");
@@ -130,13 +104,13 @@ fn every_shipped_study_runs_every_command() {
     ] {
         let dir = common::scratch_dir(&format!("cli_all_{study}"));
         for cmd in ["modes", "summary", "frf"] {
-            let (code, stdout) = run(&[
+            let run = optimise(&[
                 cmd,
                 &format!("studies/{study}.toml"),
                 "--out",
                 dir.to_str().unwrap(),
             ]);
-            assert_eq!(code, 0, "{study} {cmd}: {stdout}");
+            assert_eq!(run.code, 0, "{study} {cmd}: {}", run.stderr);
         }
         // Every seed a shipped study carries names a quantity the tool computes.
         let repro = dir.join("reproduction.csv");

@@ -3,19 +3,7 @@
 
 mod common;
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_optimise"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+use common::{assert_refused, optimise};
 
 fn record(step_at: Option<usize>) -> String {
     let mut s = String::from("time,seat_z\n");
@@ -36,7 +24,7 @@ fn comfort_of_a_record_column() {
     let rec = dir.join("rec.csv");
     std::fs::write(&rec, record(None)).unwrap();
     let out = dir.join("out");
-    let (code, stderr) = run(&[
+    let run = optimise(&[
         "comfort",
         rec.to_str().unwrap(),
         "--column",
@@ -44,7 +32,7 @@ fn comfort_of_a_record_column() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(run.code, 0, "{}", run.stderr);
     let mut r = csv::Reader::from_path(out.join("comfort.csv")).unwrap();
     assert_eq!(
         r.headers().unwrap().iter().take(3).collect::<Vec<_>>(),
@@ -100,12 +88,6 @@ fn bad_records_and_options_exit_2() {
         ),
     ];
     for (args, expect) in cases {
-        let (code, stderr) = run(&args);
-        assert_eq!(code, 2, "{args:?}: {stderr}");
-        assert!(
-            stderr.contains(expect),
-            "{args:?}: expected `{expect}` in {stderr}"
-        );
-        assert!(!out.exists());
+        assert_refused(&format!("{args:?}"), &args, &out, &[expect]);
     }
 }

@@ -5,20 +5,8 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_optimise"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+use common::{assert_refused, optimise};
 
 fn value(csv_path: &Path, name: &str) -> f64 {
     let mut r = csv::Reader::from_path(csv_path).unwrap();
@@ -38,7 +26,7 @@ fn value(csv_path: &Path, name: &str) -> f64 {
 fn single_characteristic_with_options() {
     let dir = common::scratch_dir("cli_linearise_single");
     let out = dir.to_str().unwrap();
-    let (code, stdout, stderr) = run(&[
+    let run = optimise(&[
         "linearise",
         "studies/data/front_damper_fig_4_13.csv",
         "--velocity-limit",
@@ -52,8 +40,8 @@ fn single_characteristic_with_options() {
         "--out",
         out,
     ]);
-    assert_eq!(code, 0, "{stderr}");
-    assert!(stdout.contains("equivalent_rate"), "{stdout}");
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("equivalent_rate"), "{}", run.stdout);
     let f = dir.join("linearised.csv");
     // Same figures as the plan's v3 (A.2.1 3.): 14.96 + 3.745 with cos² 12°.
     assert!((value(&f, "equivalent_rate") - 18.7067).abs() < 1e-3);
@@ -63,7 +51,7 @@ fn single_characteristic_with_options() {
         "{notes}"
     );
 
-    let (code, _, stderr) = run(&[
+    let run = optimise(&[
         "linearise",
         "studies/data/rear_damper_fig_4_14.csv",
         "--method",
@@ -73,7 +61,7 @@ fn single_characteristic_with_options() {
         "--out",
         out,
     ]);
-    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(run.code, 0, "{}", run.stderr);
     let c = value(&dir.join("linearised.csv"), "hydraulic_rate");
     assert!(c > 3.0 && c < 10.0, "{c}");
 }
@@ -117,17 +105,13 @@ fn bad_characteristics_are_named_by_file_line_and_column() {
         let file = dir.join(name);
         std::fs::write(&file, text).unwrap();
         let out = dir.join(format!("out_{name}"));
-        let (code, _, stderr) = run(&[
+        let args = [
             "linearise",
             file.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 2, "{name}: {stderr}");
-        for e in expect {
-            assert!(stderr.contains(e), "{name}: expected `{e}` in {stderr}");
-        }
-        assert!(!out.exists(), "{name}: something was written");
+        ];
+        assert_refused(name, &args, &out, expect);
     }
 }
 
@@ -148,78 +132,46 @@ fn bad_options_exit_2_and_write_nothing() {
     for (extra, expect) in cases {
         let mut args = vec!["linearise", front, "--out", o];
         args.extend_from_slice(extra);
-        let (code, _, stderr) = run(&args);
-        assert_eq!(code, 2, "{extra:?}: {stderr}");
-        assert!(
-            stderr.contains(expect),
-            "{extra:?}: expected `{expect}` in {stderr}"
-        );
-        assert!(!out.exists());
+        assert_refused(&format!("{extra:?}"), &args, &out, &[expect]);
     }
-    let (code, _, stderr) = run(&[
-        "linearise",
-        "studies/damper_linearisation_a2_1.toml",
-        "--friction",
-        "3",
-        "--out",
-        o,
-    ]);
-    assert_eq!(code, 2);
-    assert!(stderr.contains("single characteristic"), "{stderr}");
+    let plan = "studies/damper_linearisation_a2_1.toml";
+    let args = ["linearise", plan, "--friction", "3", "--out", o];
+    assert_refused(
+        "--friction on a plan",
+        &args,
+        &out,
+        &["single characteristic"],
+    );
 }
+
+/// A one-damper plan; each case below appends one mistake (line 8 on).
+const PLAN: &str =
+    "[linearisation]\nname = \"x\"\nunits = \"imperial\"\n\n[[dampers]]\nname = \"a\"\nrate = 4\n";
 
 #[test]
 fn plan_errors_name_line_column_and_key() {
     let dir = common::scratch_dir("cli_linearise_plan");
     let plan = dir.join("plan.toml");
-    std::fs::write(
-        &plan,
-        "[linearisation]\nname = \"x\"\nunits = \"imperial\"\n\n[[dampers]]\nname = \"a\"\nrate = 4\nangle_deg = -3\n",
-    )
-    .unwrap();
     let out = dir.join("out");
-    let (code, _, stderr) = run(&[
+    let args = [
         "linearise",
         plan.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("plan.toml:8:13") && stderr.contains("dampers[0].angle_deg"),
-        "{stderr}"
+    ];
+    std::fs::write(&plan, format!("{PLAN}angle_deg = -3\n")).unwrap();
+    assert_refused(
+        "negative angle",
+        &args,
+        &out,
+        &["plan.toml:8:13", "dampers[0].angle_deg"],
     );
+    std::fs::write(&plan, format!("{PLAN}speed = 3\n")).unwrap();
+    assert_refused("unknown key", &args, &out, &["plan.toml:8", "speed"]);
     std::fs::write(
         &plan,
-        "[linearisation]\nname = \"x\"\nunits = \"imperial\"\n\n[[dampers]]\nname = \"a\"\nrate = 4\nspeed = 3\n",
+        format!("{PLAN}\n[[seeds]]\nquantity = \"a.nothing\"\nvalue = 1\n"),
     )
     .unwrap();
-    let (code, _, stderr) = run(&[
-        "linearise",
-        plan.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("plan.toml:8") && stderr.contains("speed"),
-        "{stderr}"
-    );
-    std::fs::write(
-        &plan,
-        "[linearisation]\nname = \"x\"\nunits = \"imperial\"\n\n[[dampers]]\nname = \"a\"\nrate = 4\n\n[[seeds]]\nquantity = \"a.nothing\"\nvalue = 1\n",
-    )
-    .unwrap();
-    let (code, _, stderr) = run(&[
-        "linearise",
-        plan.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 2, "{stderr}");
-    assert!(
-        stderr.contains("plan.toml:10") && stderr.contains("a.nothing"),
-        "{stderr}"
-    );
-    assert!(!out.exists());
+    assert_refused("unknown seed", &args, &out, &["plan.toml:10", "a.nothing"]);
 }

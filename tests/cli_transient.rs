@@ -4,38 +4,21 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-fn run(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_optimise"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
-
-fn header(path: &Path) -> String {
-    std::fs::read_to_string(path)
-        .unwrap()
-        .lines()
-        .next()
-        .unwrap()
-        .to_string()
-}
+use common::{assert_refused, header, optimise};
 
 #[test]
 fn drop_test_simulated_then_identified_against_the_model() {
     let dir = common::scratch_dir("cli_drop");
     let out = dir.to_str().unwrap();
-    let (code, stdout, stderr) = run(&["simulate", "studies/hillman_minx_1968.toml", "--out", out]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
+    let run = optimise(&["simulate", "studies/hillman_minx_1968.toml", "--out", out]);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
     // suspension_only switches its suspension rates at 3 Hz: the run says which rate it used.
-    assert!(stderr.contains("rate above the switch"), "{stderr}");
+    assert!(
+        run.stderr.contains("rate above the switch"),
+        "{}",
+        run.stderr
+    );
     let csv = dir.join("simulation.csv");
     assert!(header(&csv).starts_with(
         "time,force,engine_z,body_z,front_axle_z,rear_axle_z,engine_pitch,body_pitch"
@@ -50,7 +33,7 @@ fn drop_test_simulated_then_identified_against_the_model() {
             .starts_with("<svg"));
     }
     let id = dir.join("id");
-    let (code, stdout, stderr) = run(&[
+    let run = optimise(&[
         "identify",
         csv.to_str().unwrap(),
         "--force",
@@ -64,8 +47,8 @@ fn drop_test_simulated_then_identified_against_the_model() {
         "--out",
         id.to_str().unwrap(),
     ]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(stdout.contains("step: differenced"), "{stdout}");
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    assert!(run.stdout.contains("step: differenced"), "{}", run.stdout);
     assert!(header(&id.join("frf.csv"))
         .starts_with("case,output,frequency_hz,magnitude,phase_deg,coherence"));
     assert!(header(&id.join("peaks.csv"))
@@ -77,7 +60,7 @@ fn drop_test_simulated_then_identified_against_the_model() {
 #[test]
 fn road_study_runs() {
     let dir = common::scratch_dir("cli_road");
-    let (code, stdout, stderr) = run(&[
+    let run = optimise(&[
         "simulate",
         "studies/quarter_car_road.toml",
         "--out",
@@ -87,8 +70,12 @@ fn road_study_runs() {
         "--seed",
         "4",
     ]);
-    assert_eq!(code, 0, "{stdout}{stderr}");
-    assert!(stdout.contains("class C road (seed 4)"), "{stdout}");
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    assert!(
+        run.stdout.contains("class C road (seed 4)"),
+        "{}",
+        run.stdout
+    );
     assert!(header(&dir.join("simulation.csv")).starts_with(
         "time,force,body_acceleration,wheel_displacement,suspension_travel,tyre_contact"
     ));
@@ -113,12 +100,7 @@ fn refused(name: &str, text: &str, extra: &[&str], expected: &[&str]) {
         out.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let (code, _, stderr) = run(&args);
-    assert_eq!(code, 2, "{name}: {stderr}");
-    for e in expected {
-        assert!(stderr.contains(e), "{name}: expected `{e}` in {stderr}");
-    }
-    assert!(!out.exists(), "{name}: nothing is written on bad input");
+    assert_refused(name, &args, &out, expected);
 }
 
 fn record(rows: &[(&str, &str, &str)]) -> String {
@@ -240,16 +222,12 @@ fn bad_simulation_sections_are_refused() {
         let study = dir.join(format!("{name}.toml"));
         std::fs::write(&study, format!("{src}\n{extra}")).unwrap();
         let out = dir.join(format!("out_{name}"));
-        let (code, _, stderr) = run(&[
+        let args = [
             "simulate",
             study.to_str().unwrap(),
             "--out",
             out.to_str().unwrap(),
-        ]);
-        assert_eq!(code, 2, "{name}: {stderr}");
-        for e in expected {
-            assert!(stderr.contains(e), "{name}: expected `{e}` in {stderr}");
-        }
-        assert!(!out.exists(), "{name}");
+        ];
+        assert_refused(name, &args, &out, expected);
     }
 }

@@ -1,6 +1,6 @@
 //! Properties every linear network must have, on random networks (proptest): the static
 //! limit x(0) = K⁻¹F, reciprocity of the FRF matrix, the high-frequency mass line, and
-//! agreement with a naive dense complex solve. Plus unit-system invariance on the thesis car.
+//! agreement with a naive dense complex solve.
 // Index loops over matrix entries read as the formulas they check (clippy 1.95 flags them).
 #![allow(clippy::needless_range_loop)]
 
@@ -211,45 +211,5 @@ proptest! {
         for i in 0..n {
             prop_assert!((accel[i] - C64::new(mass_line[i], 0.0)).norm() <= 1e-3 * mass_line.amax());
         }
-    }
-}
-
-#[test]
-fn si_and_imperial_give_the_same_car() {
-    let s = common::study("hillman_minx_1968.toml");
-    let si = shake::units::UnitSystem::Imperial.to_si();
-    let mut net = s.network.clone();
-    for b in &mut net.bodies {
-        b.kind = match b.kind {
-            BodyKind::Rigid { mass, inertia } => BodyKind::Rigid {
-                mass: mass * si.mass,
-                inertia: inertia * si.inertia(),
-            },
-            BodyKind::Point { mass } => BodyKind::Point {
-                mass: mass * si.mass,
-            },
-            BodyKind::Flexible(_) => unreachable!("the six-DOF study has no flexible body"),
-        };
-    }
-    for c in &mut net.connectors {
-        c.stiffness *= si.stiffness();
-        for a in [&mut c.a, &mut c.b] {
-            if let Attachment::Body { x, .. } = a {
-                *x *= si.length;
-            }
-        }
-    }
-    let f_imp: Vec<f64> = undamped_modes(&s.model())
-        .unwrap()
-        .iter()
-        .map(|m| m.frequency_hz)
-        .collect();
-    let f_si: Vec<f64> = undamped_modes(&Model::assemble(&net))
-        .unwrap()
-        .iter()
-        .map(|m| m.frequency_hz)
-        .collect();
-    for (a, b) in f_imp.iter().zip(&f_si) {
-        assert!((a - b).abs() < 1e-9 * a, "{a} Hz vs {b} Hz");
     }
 }

@@ -1,7 +1,11 @@
 //! Bad input in the flexible-body and 'shake' keys: each mistake is reported with the file,
 //! line:column and key, as for every other study key.
 
+mod common;
+
 use std::path::Path;
+
+use common::{line_of, replaced_once};
 
 use shake::study::Study;
 
@@ -18,15 +22,6 @@ fn error_of(text: &str) -> String {
     }
 }
 
-fn replaced(base: &str, from: &str, to: &str) -> String {
-    assert_eq!(base.matches(from).count(), 1, "`{from}` must occur once");
-    base.replace(from, to)
-}
-
-fn line_of(text: &str, needle: &str) -> usize {
-    text[..text.find(needle).unwrap()].matches('\n').count() + 1
-}
-
 fn assert_located(text: &str, needle: &str, fragments: &[&str]) {
     let msg = error_of(text);
     let line = line_of(text, needle);
@@ -41,7 +36,7 @@ fn assert_located(text: &str, needle: &str, fragments: &[&str]) {
 
 #[test]
 fn modal_keys() {
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "at_x = 52.15             # ...",
         "at_x = 120.0             # ...",
@@ -51,19 +46,19 @@ fn modal_keys() {
         "at_x = 120",
         &["bodies.body.modes[0].at_x", "zero or undefined"],
     );
-    let t = replaced(SHAKE, "shape = \"free_free\"", "shape = \"clamped\"");
+    let t = replaced_once(SHAKE, "shape = \"free_free\"", "shape = \"clamped\"");
     assert_located(
         &t,
         "shape = \"clamped\"",
         &["modes[0].shape", "unknown shape `clamped`"],
     );
-    let t = replaced(SHAKE, "length = 157.5           # ...", "#");
+    let t = replaced_once(SHAKE, "length = 157.5           # ...", "#");
     assert_located(
         &t,
         "shape = \"free_free\"",
         &["modes[0].length", "needs the beam `length`"],
     );
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "effective_mass = 1.575   # m7",
         "effective_mass = -1.575   # m7",
@@ -73,13 +68,13 @@ fn modal_keys() {
         "effective_mass = -1.575",
         &["effective_mass", "positive"],
     );
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "frequency_hz = 19        #",
         "frequency_hz = 0        #",
     );
     assert_located(&t, "frequency_hz = 0 ", &["modes[0].frequency_hz"]);
-    let t = replaced(SHAKE, "at_x = 52.15             # ...", "#");
+    let t = replaced_once(SHAKE, "at_x = 52.15             # ...", "#");
     assert_located(&t, "effective_mass = 1.575", &["at_x", "needs the station"]);
 }
 
@@ -87,7 +82,7 @@ fn modal_keys() {
 fn beam_keys() {
     let body = "[[bodies]]\nname = \"body\"            # trimmed body shell, m2 and j2\nkind = \"rigid\"\nmass = 3.22              # m2, Table 3.1\ninertia = 6660           # j2, Table 3.1\n";
     let beam = |extra: &str| {
-        replaced(
+        replaced_once(
             SIX_DOF,
             body,
             &format!("[[bodies]]\nname = \"body\"\nkind = \"beam\"\n{extra}\n"),
@@ -136,7 +131,7 @@ fn beam_keys() {
         &["rear_suspension.from_x", "off the flexible body"],
     );
     // Beam keys on a rigid body.
-    let t = replaced(
+    let t = replaced_once(
         SIX_DOF,
         "inertia = 6660           # j2, Table 3.1",
         "inertia = 6660\nstations = [0, 1]",
@@ -150,7 +145,7 @@ fn beam_keys() {
 
 #[test]
 fn connector_and_section_keys() {
-    let t = replaced(
+    let t = replaced_once(
         SIX_DOF,
         "stiffness = 2720               # k1, Table 3.1",
         "stiffness = 2720\ndynamic_to_static = 0",
@@ -160,13 +155,13 @@ fn connector_and_section_keys() {
         "dynamic_to_static = 0",
         &["engine_mount_front.dynamic_to_static", "positive"],
     );
-    let t = replaced(SHAKE, "measured_hz = 15  ", "measured_hz = 10  ");
+    let t = replaced_once(SHAKE, "measured_hz = 15  ", "measured_hz = 10  ");
     assert_located(
         &t,
         "measured_hz = 10",
         &["frequency_shift.front_structure.measured_hz", "rigid_hz"],
     );
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "dofs = [\"body_bend_1\"]",
         "dofs = [\"body_bend_2\"]",
@@ -176,19 +171,19 @@ fn connector_and_section_keys() {
         "dofs = [\"body_bend_2\"]",
         &["mode_table[0].dofs", "unknown DOF `body_bend_2`"],
     );
-    let t = replaced(SHAKE, "to_case = \"full\"", "to_case = \"hydraulic\"");
+    let t = replaced_once(SHAKE, "to_case = \"full\"", "to_case = \"hydraulic\"");
     assert_located(
         &t,
         "to_case = \"hydraulic\"",
         &["mobility_reduction.to_case", "unknown case"],
     );
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "dof = \"body_bend_1\"",
         "dof = \"body_bend_1\"\nband_hz = [18, 20]",
     );
     assert!(error_of(&t).contains("exactly one"), "{}", error_of(&t));
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "rigid_counterpart = \"hillman_minx_1968.toml\"",
         "rigid_counterpart = \"no_such.toml\"",
@@ -198,7 +193,7 @@ fn connector_and_section_keys() {
         "rigid_counterpart = \"no_such",
         &["study.rigid_counterpart", "does not load"],
     );
-    let t = replaced(
+    let t = replaced_once(
         SHAKE,
         "dof = \"engine_z\"\ntarget_hz = 15",
         "dof = \"engine_q\"\ntarget_hz = 15",

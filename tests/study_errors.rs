@@ -6,6 +6,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use common::{line_of, replaced_once};
+
 const SHIPPED: &str = include_str!("../studies/hillman_minx_1968.toml");
 
 struct Outcome {
@@ -39,13 +41,7 @@ fn run_text(name: &str, text: &str, command: &str, extra: &[&str]) -> Outcome {
 
 /// The shipped study with `from` replaced by `to` (which must occur exactly once).
 fn edited(from: &str, to: &str) -> String {
-    assert_eq!(SHIPPED.matches(from).count(), 1, "`{from}` must occur once");
-    SHIPPED.replace(from, to)
-}
-
-/// 1-based line of the first occurrence of `needle` in `text`.
-fn line_of(text: &str, needle: &str) -> usize {
-    text[..text.find(needle).unwrap()].matches('\n').count() + 1
+    replaced_once(SHIPPED, from, to)
 }
 
 /// Assert a bad-input outcome: exit 2, the file and line named, each fragment present, nothing written.

@@ -53,3 +53,64 @@ pub fn scratch_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// What one run of the `optimise` binary did.
+pub struct Cli {
+    /// Exit code (-1 when killed by a signal).
+    pub code: i32,
+    /// Standard output.
+    pub stdout: String,
+    /// Standard error.
+    pub stderr: String,
+}
+
+/// Run the `optimise` binary from the crate root (so `studies/…` paths resolve).
+pub fn optimise(args: &[&str]) -> Cli {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_optimise"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    Cli {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&o.stderr).into_owned(),
+    }
+}
+
+/// Run `optimise` on bad input and assert the contract: exit 2, every fragment in the message,
+/// no panic, nothing written to `out`.
+pub fn assert_refused(what: &str, args: &[&str], out: &Path, fragments: &[&str]) {
+    let run = optimise(args);
+    assert_eq!(run.code, 2, "{what}: {}", run.stderr);
+    for f in fragments {
+        assert!(
+            run.stderr.contains(f),
+            "{what}: expected `{f}` in {}",
+            run.stderr
+        );
+    }
+    assert!(!run.stderr.contains("panicked"), "{what}: {}", run.stderr);
+    assert!(!out.exists(), "{what}: output written despite bad input");
+}
+
+/// The first line of a text file (a CSV header).
+pub fn header(path: &Path) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    text.lines().next().unwrap_or_default().to_string()
+}
+
+/// `base` with `from` replaced by `to`; `from` must occur exactly once, so an edit of a shipped
+/// study cannot silently miss or hit twice.
+pub fn replaced_once(base: &str, from: &str, to: &str) -> String {
+    assert_eq!(base.matches(from).count(), 1, "`{from}` must occur once");
+    base.replace(from, to)
+}
+
+/// 1-based line of the first occurrence of `needle` in `text`.
+pub fn line_of(text: &str, needle: &str) -> usize {
+    let at = text
+        .find(needle)
+        .unwrap_or_else(|| panic!("`{needle}` not in text"));
+    text[..at].matches('\n').count() + 1
+}
