@@ -15,7 +15,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 use shake::analysis::identify::{identify, Channels, Settings};
 use shake::analysis::spectra::Method;
-use shake::analysis::transient::{simulate_study, TransientRecord};
+use shake::analysis::transient::TransientRecord;
 use shake::study::Study;
 
 fn load(name: &str) -> Study {
@@ -29,7 +29,7 @@ fn load(name: &str) -> Study {
 
 fn run(study: &Study) -> TransientRecord {
     let sim = study.simulation.clone().unwrap();
-    simulate_study(study, &sim).unwrap()
+    study.simulate(&sim).unwrap()
 }
 
 fn benches(c: &mut Criterion) {

@@ -14,7 +14,7 @@ use shake::analysis::identify::{
 };
 use shake::analysis::road::SplitMix64;
 use shake::analysis::spectra::{difference, remove_leading_mean, staircase, Method};
-use shake::analysis::transient::{simulate_study, time_domain_case, TransientRecord};
+use shake::analysis::transient::{time_domain_case, TransientRecord};
 use shake::study::Study;
 
 /// The quarter car of A.3 with a drop-test section added (the shipped file has none).
@@ -32,7 +32,7 @@ fn drop_record(study: &Study, case: &str, duration: f64) -> TransientRecord {
     let mut sim = study.simulation.clone().expect("[simulation]");
     sim.case = study.case_index(case).unwrap();
     sim.duration = duration;
-    simulate_study(study, &sim).unwrap()
+    study.simulate(&sim).unwrap()
 }
 
 fn channels(record: &TransientRecord, name: &str) -> Channels {

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::Path;
 
-use shake::analysis::transient::{simulate_study, TransientRecord};
+use shake::analysis::transient::TransientRecord;
 use shake::study::Study;
 
 fn study_with(base: &str, extra: &str) -> Study {
@@ -20,7 +20,7 @@ fn study_with(base: &str, extra: &str) -> Study {
 
 fn run(study: &Study) -> TransientRecord {
     let sim = study.simulation.clone().unwrap();
-    simulate_study(study, &sim).unwrap()
+    study.simulate(&sim).unwrap()
 }
 
 const QUARTER_DROP: &str = "\n[simulation]\ncase = \"v3_10\"\nduration = 3\nsample_rate_hz = 320\n\

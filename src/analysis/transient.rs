@@ -303,24 +303,6 @@ pub fn simulate(
     Ok(record)
 }
 
-/// A study's model under `sim` (its case taken as a time-domain run takes it, see
-/// [`time_domain_case`]): the one call the CLI, the tests and the benches share.
-pub fn simulate_study(
-    study: &crate::study::Study,
-    sim: &Simulation,
-) -> Result<TransientRecord, TransientError> {
-    let case = time_domain_case(&study.cases[sim.case]);
-    simulate(
-        &study.model(),
-        &study.network,
-        &case,
-        &study.load,
-        &study.outputs,
-        sim,
-        study.units,
-    )
-}
-
 /// The linear damping matrix the run uses for connectors without a law (each schedule's rate
 /// above its switch), for comparisons with the frequency-domain model.
 pub fn time_domain_case(case: &DampingCase) -> DampingCase {

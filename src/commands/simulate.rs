@@ -2,7 +2,7 @@
 //! `[simulation]` section (§4.1.2.1 drop test, a force history, or a road at speed, §8.1) →
 //! simulation.csv and time-history plots like figs 4.22–4.28.
 
-use crate::analysis::transient::{road_fade_in, simulate_study, TransientRecord};
+use crate::analysis::transient::{road_fade_in, TransientRecord};
 use crate::model::nonlinear::{RoadSurface, Simulation, TransientInput};
 use crate::model::Probe;
 use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
@@ -125,7 +125,7 @@ pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobE
         .filter(|(r, _)| r.below.is_some())
         .map(|(_, c)| c.name.as_str())
         .collect();
-    let record = simulate_study(study, &sim)?;
+    let record = study.simulate(&sim)?;
     let mut out = Artifacts::default();
     if !switched.is_empty() {
         out.warnings.push(format!(

@@ -15,6 +15,9 @@ mod simulation;
 mod validate;
 mod validate_shake;
 
+#[cfg(test)]
+mod frf_paths_test;
+
 use std::path::{Path, PathBuf};
 
 pub use crate::analysis::decoupled::{BouncePitchEstimate, DecoupledEstimate};
@@ -26,6 +29,8 @@ pub use shake_sections::{
     Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };
 
+use crate::analysis::transient::{simulate, time_domain_case, TransientError, TransientRecord};
+use crate::model::nonlinear::Simulation;
 use crate::model::{check_restrained, DampingCase, Load, Model, Network, Probe};
 use crate::units::UnitSystem;
 
@@ -86,7 +91,7 @@ pub struct Study {
     /// A rigid-body study of the same car (`[study] rigid_counterpart`), for comparisons.
     pub rigid_counterpart: Option<Box<Study>>,
     /// The `[simulation]` section, for `optimise simulate`.
-    pub simulation: Option<crate::model::nonlinear::Simulation>,
+    pub simulation: Option<Simulation>,
 }
 
 impl Study {
@@ -121,6 +126,22 @@ impl Study {
     /// Assemble the model.
     pub fn model(&self) -> Model {
         Model::assemble(&self.network)
+    }
+
+    /// The time-domain run of this study's model under `sim` (its case as a time-domain run
+    /// takes it, see [`time_domain_case`]): the one call the CLI, the tests and the benches
+    /// share.
+    pub fn simulate(&self, sim: &Simulation) -> Result<TransientRecord, TransientError> {
+        let case = time_domain_case(&self.cases[sim.case]);
+        simulate(
+            &self.model(),
+            &self.network,
+            &case,
+            &self.load,
+            &self.outputs,
+            sim,
+            self.units,
+        )
     }
 
     /// Index of a case by name.
