@@ -4,11 +4,11 @@
 //! the six-DOF car of fig. 3.1.
 
 use crate::analysis::frf::FrfEngine;
+use crate::model::response_unit;
 use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
 use crate::report::Artifacts;
 use crate::study::Study;
 
-use super::frf::response_unit;
 use super::JobError;
 
 /// |H| of output `name` of `study` under case `case` over `frequencies`.

@@ -5,23 +5,14 @@ use nalgebra::Complex;
 
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::peaks::{refined_peaks, Peak};
-use crate::model::Probe;
+// `mounts` still imports it from here; the function lives in `model`.
+pub use crate::model::response_unit;
 use crate::report::svg::{render_line_plot, LinePlot, Marker, Scale, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::{FrequencyGrid, Study};
-use crate::units::UnitSystem;
 
 use super::JobError;
-
-/// Unit of an output's response per unit force.
-pub fn response_unit(units: UnitSystem, probe: &Probe) -> String {
-    if probe.is_rotation() {
-        units.rotational_response_per_force(probe.quantity.order())
-    } else {
-        units.translational_response_per_force(probe.quantity.order())
-    }
-}
 
 /// One case's sweep and peaks.
 pub struct CaseResponse {

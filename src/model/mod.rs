@@ -18,4 +18,4 @@ pub use network::{
     Attachment, Body, BodyKind, Connector, DampingCase, FlexibleBody, LowFrequencyRate, Network,
     RateSchedule,
 };
-pub use probe::{Load, Probe, ProbeTarget, Quantity};
+pub use probe::{response_unit, Load, Probe, ProbeTarget, Quantity};

@@ -5,6 +5,16 @@ use nalgebra::DVector;
 
 use super::assembly::Model;
 use super::network::{Attachment, Network};
+use crate::units::UnitSystem;
+
+/// Unit of `probe`'s response per unit force in `units` (the label of an FRF axis or column).
+pub fn response_unit(units: UnitSystem, probe: &Probe) -> String {
+    if probe.is_rotation() {
+        units.rotational_response_per_force(probe.quantity.order())
+    } else {
+        units.translational_response_per_force(probe.quantity.order())
+    }
+}
 
 /// The response derivative an output reports.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -7,6 +7,9 @@ use toml::Spanned;
 
 use crate::model::Network;
 
+/// The reserved attachment name for the road / rig.
+pub const GROUND: &str = "ground";
+
 /// Why a study could not be loaded. Every variant is bad input (exit code 2).
 #[derive(Debug, thiserror::Error)]
 pub enum StudyError {

@@ -9,8 +9,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::error::{Locator, StudyError};
-use super::validate::GROUND;
+use super::error::{Locator, StudyError, GROUND};
 use crate::analysis::road::CLASSES;
 use crate::model::nonlinear::{
     default_friction_velocity, ConnectorLaw, DamperCurve, Friction, History, ModifiedStep,

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use toml::Spanned;
 
-use super::error::{list, Locator, StudyError};
+use super::error::{list, Locator, StudyError, GROUND};
 use super::grid::{check_band, FrequencyGrid};
 use super::schema::{self, Parallel, RateSpec, StudyFile};
 use super::{BouncePitchEstimate, DecoupledEstimate, Seed, Study};
@@ -17,9 +17,6 @@ use crate::model::{
 };
 
 pub(super) type Result<T> = std::result::Result<T, StudyError>;
-
-/// The reserved attachment name for the road / rig.
-pub const GROUND: &str = "ground";
 
 pub(super) fn parse(path: &Path, src: &str) -> Result<Study> {
     let loc = Locator { path, src };
