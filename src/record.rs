@@ -17,10 +17,12 @@ pub enum RecordError {
         source: std::io::Error,
     },
     /// A named column is not in the header.
-    #[error("{path}:1: no column `{column}`; the columns are {available}")]
+    #[error("{path}:{row}: no column `{column}`; the columns are {available}")]
     MissingColumn {
         /// The file.
         path: PathBuf,
+        /// Line number of the header.
+        row: usize,
         /// The column asked for.
         column: String,
         /// The header's names.
@@ -67,70 +69,85 @@ pub struct Columns {
     pub lines: Vec<usize>,
 }
 
-/// Read the named columns of `path`; at least `min_rows` data rows.
+/// Read the named columns of `path` (other columns are ignored); at least `min_rows` data
+/// rows. Every cell of a named column must be a finite number; lines starting with `#` are
+/// comments. Line numbers in messages are the file's own.
 pub fn read_columns(path: &Path, names: &[&str], min_rows: usize) -> Result<Columns, RecordError> {
     let text = std::fs::read_to_string(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,
     })?;
+    parse_columns(path, &text, names, min_rows)
+}
+
+/// The text without its comment lines, and the file line of each kept line. Comments are
+/// dropped here rather than by the csv reader, whose line numbers would not count them.
+fn without_comments(text: &str) -> (String, Vec<usize>) {
+    let mut kept = String::with_capacity(text.len());
+    let mut original = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        if !l.trim_start().starts_with('#') {
+            kept.push_str(l);
+            kept.push('\n');
+            original.push(i + 1);
+        }
+    }
+    (kept, original)
+}
+
+/// [`read_columns`] on text already read; `path` names the file in messages.
+pub fn parse_columns(
+    path: &Path,
+    text: &str,
+    names: &[&str],
+    min_rows: usize,
+) -> Result<Columns, RecordError> {
+    let (kept, original) = without_comments(text);
+    let file_line = |pos: Option<&csv::Position>| {
+        let csv_line = pos.map_or(1, |p| p.line()).max(1);
+        original
+            .get((csv_line - 1) as usize)
+            .copied()
+            .unwrap_or(text.lines().count())
+    };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+        .from_reader(kept.as_bytes());
     let shape = |row: usize, message: String| RecordError::Shape {
         path: path.to_path_buf(),
         row,
         message,
     };
-    let header: Vec<String> = reader
+    let header_record = reader
         .headers()
-        .map_err(|e| shape(1, format!("cannot read the header row: {e}")))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut positions = Vec::with_capacity(names.len());
-    for name in names {
-        let Some(p) = header.iter().position(|h| h == name) else {
-            return Err(RecordError::MissingColumn {
-                path: path.to_path_buf(),
-                column: name.to_string(),
-                available: header
-                    .iter()
-                    .map(|h| format!("`{h}`"))
-                    .collect::<Vec<_>>()
-                    .join(", "),
-            });
-        };
-        positions.push(p);
-    }
+        .map_err(|e| shape(file_line(None), format!("cannot read the header row: {e}")))?;
+    let header_row = file_line(header_record.position());
+    let header: Vec<String> = header_record.iter().map(str::to_string).collect();
+    let positions = column_positions(path, &header, header_row, names)?;
     let mut values = vec![Vec::new(); names.len()];
     let mut lines = Vec::new();
     for rec in reader.records() {
         let rec = rec.map_err(|e| {
-            let row = e.position().map(|p| p.line() as usize).unwrap_or(0);
             shape(
-                row,
+                file_line(e.position()),
                 format!("not a CSV row of {} fields: {e}", header.len()),
             )
         })?;
-        let row = rec.position().map(|p| p.line() as usize).unwrap_or(0);
+        let row = file_line(rec.position());
         for (k, &p) in positions.iter().enumerate() {
-            let cell = rec.get(p).unwrap_or("");
-            let v: f64 = cell.parse().map_err(|_| RecordError::Bad {
+            let bad = |message: String| RecordError::Bad {
                 path: path.to_path_buf(),
                 row,
                 column: p + 1,
                 name: names[k].to_string(),
-                message: format!("expected a number, found `{cell}`"),
-            })?;
+                message,
+            };
+            let cell = rec.get(p).unwrap_or("");
+            let v: f64 = cell
+                .parse()
+                .map_err(|_| bad(format!("expected a number, found `{cell}`")))?;
             if !v.is_finite() {
-                return Err(RecordError::Bad {
-                    path: path.to_path_buf(),
-                    row,
-                    column: p + 1,
-                    name: names[k].to_string(),
-                    message: format!("expected a finite number, found `{cell}`"),
-                });
+                return Err(bad(format!("expected a finite number, found `{cell}`")));
             }
             values[k].push(v);
         }
@@ -138,7 +155,7 @@ pub fn read_columns(path: &Path, names: &[&str], min_rows: usize) -> Result<Colu
     }
     if lines.len() < min_rows {
         return Err(shape(
-            lines.last().copied().unwrap_or(1),
+            lines.last().copied().unwrap_or(header_row),
             format!(
                 "expected at least {min_rows} data rows, found {}",
                 lines.len()
@@ -152,6 +169,33 @@ pub fn read_columns(path: &Path, names: &[&str], min_rows: usize) -> Result<Colu
         values,
         lines,
     })
+}
+
+/// 0-based position of each of `names` in `header`.
+fn column_positions(
+    path: &Path,
+    header: &[String],
+    header_row: usize,
+    names: &[&str],
+) -> Result<Vec<usize>, RecordError> {
+    names
+        .iter()
+        .map(|name| {
+            header
+                .iter()
+                .position(|h| h == name)
+                .ok_or_else(|| RecordError::MissingColumn {
+                    path: path.to_path_buf(),
+                    row: header_row,
+                    column: name.to_string(),
+                    available: header
+                        .iter()
+                        .map(|h| format!("`{h}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                })
+        })
+        .collect()
 }
 
 /// Relative spread of sampling intervals accepted as even (loggers print rounded times).
@@ -207,5 +251,38 @@ impl Columns {
             }
         }
         Ok(dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_line_and_column_of_a_bad_cell() {
+        let p = Path::new("d.csv");
+        let e = parse_columns(p, "a,b\n1,2\n3,x\n", &["a", "b"], 0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "d.csv:3:2: column `b`: expected a number, found `x`"
+        );
+        let e = parse_columns(p, "a,b\n1,NaN\n", &["a", "b"], 0).unwrap_err();
+        assert!(e.to_string().starts_with("d.csv:2:2: column `b`"), "{e}");
+        let e = parse_columns(p, "# c\na,c\n1,2\n", &["a", "b"], 0).unwrap_err();
+        assert!(e.to_string().starts_with("d.csv:2: no column `b`"), "{e}");
+    }
+
+    #[test]
+    fn skips_comments_and_reports_file_lines() {
+        let c = parse_columns(
+            Path::new("d.csv"),
+            "# note\na,b\n1,2\n# more\n3,4\n",
+            &["b"],
+            2,
+        )
+        .unwrap();
+        assert_eq!(c.values, vec![vec![2.0, 4.0]]);
+        assert_eq!(c.lines, vec![3, 5]);
+        assert_eq!(c.positions, vec![2]);
     }
 }

@@ -110,7 +110,11 @@ fn bad_characteristics_are_named_by_file_line_and_column() {
         (
             "text.csv",
             "velocity,extension_force,compression_force\n0,1,1\nfour,2,2\n",
-            &["text.csv:3", "velocity", "not a number"],
+            &[
+                "text.csv:3:1",
+                "`velocity`",
+                "expected a number, found `four`",
+            ],
         ),
     ];
     for (name, text, expect) in cases {

@@ -8,8 +8,8 @@ use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::units::UnitSystem;
 
-use super::data_file::{read_columns, DataFileError};
 use super::JobError;
+use crate::record::{read_columns, RecordError};
 
 /// Options as typed.
 #[derive(Clone, Debug, Default)]
@@ -45,10 +45,10 @@ pub fn comfort(record: &Path, options: &ComfortOptions) -> Result<Artifacts, Job
         }
     };
     let time = options.time_column.as_deref().unwrap_or("time");
-    let cols = read_columns(record, &[time, options.column.as_str()])?;
-    let at = |line: usize, message: String| DataFileError::At {
+    let cols = read_columns(record, &[time, options.column.as_str()], 0)?;
+    let at = |row: usize, message: String| RecordError::Shape {
         path: record.to_path_buf(),
-        line,
+        row,
         message,
     };
     let (t, a) = (&cols.values[0], &cols.values[1]);

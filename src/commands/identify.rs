@@ -51,14 +51,14 @@ pub struct IdentifyOptions {
 pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifacts, JobError> {
     let s = &opts.settings;
     if s.band.1 <= s.band.0 || s.band.0 < 0.0 || !s.band.1.is_finite() {
-        return Err(JobError::Input(format!(
+        return Err(JobError::Argument(format!(
             "--band: expected 0 ≤ START < STOP, found {}:{}",
             s.band.0, s.band.1
         )));
     }
     if let Some(tau) = s.exponential_tau {
         if !(tau.is_finite() && tau > 0.0) {
-            return Err(JobError::Input(format!(
+            return Err(JobError::Argument(format!(
                 "--exp-window: expected a positive time constant in s, found {tau}"
             )));
         }
@@ -88,7 +88,7 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
                 let name = r.output.as_deref().unwrap_or(&r.column);
                 st.outputs.iter().position(|o| o.name == name).map(Some).ok_or_else(|| {
                     let names: Vec<String> = st.outputs.iter().map(|o| format!("`{}`", o.name)).collect();
-                    JobError::Input(format!(
+                    JobError::Argument(format!(
                         "--response {}: `{name}` is not an output of {}; the outputs are {} (write COLUMN=OUTPUT to pair them)",
                         r.column,
                         st.path.display(),
@@ -109,7 +109,7 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         (Some(st), None) => (0..st.cases.len()).collect(),
         (None, _) => Vec::new(),
     };
-    let est = estimate(&records, s).map_err(|e| JobError::Input(e.to_string()))?;
+    let est = estimate(&records, s).map_err(|e| JobError::Argument(e.to_string()))?;
     let name = opts.name.clone().unwrap_or_else(|| {
         if records.len() == 1 {
             records[0].name.clone()

@@ -4,7 +4,6 @@
 
 mod comfort;
 mod compare;
-pub mod data_file;
 mod frf;
 mod identify;
 pub mod linearise;
@@ -41,22 +40,17 @@ pub enum JobError {
     /// An analysis could not produce a result (eigen-solver failure …): exit 3.
     #[error("{0}")]
     Analysis(String),
-    /// A data file is bad (missing column, NaN, uneven sampling …): exit 2.
+    /// A data file (record, damper characteristic) is bad: a missing column, a cell that is
+    /// not a finite number, uneven sampling …: exit 2.
     #[error(transparent)]
     Data(#[from] RecordError),
-    /// Command-line values that make no sense together: exit 2.
+    /// Command-line values that are out of range or make no sense together: exit 2.
     #[error("{0}")]
-    Input(String),
+    Argument(String),
     /// A time-domain run failed: exit 2 when the study cannot be integrated as written,
     /// 3 when the integrator gave up.
     #[error(transparent)]
     Transient(#[from] TransientError),
-    /// A data file (damper characteristic, record) is unusable: exit 2.
-    #[error(transparent)]
-    DataFile(#[from] data_file::DataFileError),
-    /// Command-line options that cannot be used together or are out of range: exit 2.
-    #[error("{0}")]
-    Argument(String),
     /// A plot could not be drawn: exit 1.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -66,11 +60,7 @@ impl JobError {
     /// Process exit code (DESIGN.md: 2 bad input, 3 goal not reached).
     pub fn exit_code(&self) -> i32 {
         match self {
-            JobError::Study(_)
-            | JobError::Data(_)
-            | JobError::Input(_)
-            | JobError::DataFile(_)
-            | JobError::Argument(_) => 2,
+            JobError::Study(_) | JobError::Data(_) | JobError::Argument(_) => 2,
             JobError::Transient(TransientError::Integration(_)) => 3,
             JobError::Transient(_) => 2,
             JobError::Singular(_) | JobError::Analysis(_) => 3,

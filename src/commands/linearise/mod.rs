@@ -18,8 +18,8 @@ use crate::report::Artifacts;
 use crate::study::StudyError;
 use crate::units::UnitSystem;
 
-use super::data_file::{read_columns, DataFileError};
 use super::JobError;
+use crate::record::{read_columns, RecordError};
 
 pub use options::{run, LineariseOptions};
 pub use plan::{load as load_plan, Plan, PlannedDamper};
@@ -331,13 +331,13 @@ fn uniform_spacing(v: &[f64]) -> Option<f64> {
 }
 
 /// Read a damper characteristic file; bad rows are named by file line.
-pub fn read_curve(path: &Path) -> Result<DamperCurve, DataFileError> {
-    let c = read_columns(path, &CURVE_COLUMNS)?;
+pub fn read_curve(path: &Path) -> Result<DamperCurve, RecordError> {
+    let c = read_columns(path, &CURVE_COLUMNS, 0)?;
     let lines = c.lines;
     let Ok([v, e, f]) = <[Vec<f64>; 3]>::try_from(c.values) else {
-        return Err(DataFileError::At {
+        return Err(RecordError::Shape {
             path: path.to_path_buf(),
-            line: 1,
+            row: 1,
             message: format!("expected the columns {}", CURVE_COLUMNS.join(", ")),
         });
     };
@@ -350,9 +350,9 @@ pub fn read_curve(path: &Path) -> Result<DamperCurve, DataFileError> {
             CurveError::TooFewRows { .. } => None,
         };
         let line = row.and_then(|r| lines.get(r - 1).copied()).unwrap_or(1);
-        DataFileError::At {
+        RecordError::Shape {
             path: path.to_path_buf(),
-            line,
+            row: line,
             message: err.to_string(),
         }
     })
