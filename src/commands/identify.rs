@@ -100,10 +100,10 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         None => vec![None; opts.responses.len()],
     };
     let cases: Vec<usize> = match (study, &opts.case) {
-        (Some(st), Some(name)) => vec![st.case_index(name).ok_or_else(|| {
+        (Some(st), Some(name)) => vec![st.case_named(name).map_err(|message| {
             JobError::Study(StudyError::Model {
                 path: st.path.clone(),
-                message: format!("--case: unknown case `{name}`"),
+                message,
             })
         })?],
         (Some(st), None) => (0..st.cases.len()).collect(),

@@ -49,20 +49,7 @@ fn setup(study: &Study, opts: &SimulateOptions) -> Result<Simulation, JobError> 
         sim.duration = d;
     }
     if let Some(name) = &opts.case {
-        sim.case = study.case_index(name).ok_or_else(|| {
-            let names: Vec<String> = study
-                .cases
-                .iter()
-                .map(|c| format!("`{}`", c.name))
-                .collect();
-            bad(
-                study,
-                format!(
-                    "--case: unknown case `{name}`; the cases are {}",
-                    names.join(", ")
-                ),
-            )
-        })?;
+        sim.case = study.case_named(name).map_err(|m| bad(study, m))?;
     }
     if let Some(seed) = opts.seed {
         match &mut sim.input {

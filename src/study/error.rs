@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use toml::Spanned;
 
-use crate::model::Network;
+use crate::analysis::decoupled::DecoupledEstimate;
+use crate::model::{DampingCase, Network, Probe};
 
 /// The reserved attachment name for the road / rig.
 pub const GROUND: &str = "ground";
@@ -152,6 +153,46 @@ impl Locator<'_> {
             "connectors",
             names,
         )
+    }
+
+    /// The damping case called `name`, or a located error listing the cases.
+    pub fn case(
+        &self,
+        cases: &[DampingCase],
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize, StudyError> {
+        let found = cases.iter().position(|c| &c.name == name.get_ref());
+        let names = cases.iter().map(|c| c.name.as_str());
+        self.named(found, name, key, "case", "cases", names)
+    }
+
+    /// The output called `name`, or a located error listing the outputs.
+    pub fn output(
+        &self,
+        outputs: &[Probe],
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize, StudyError> {
+        let found = outputs.iter().position(|o| &o.name == name.get_ref());
+        let names = outputs.iter().map(|o| o.name.as_str());
+        self.named(found, name, key, "output", "outputs", names)
+    }
+
+    /// The `[[decoupled]]` estimate called `name`, or a located error listing them.
+    // For `study::optimisation`'s estimate references, which move onto it when the optimise
+    // layer's refactor merges; drop the `allow` then.
+    #[allow(dead_code)]
+    pub fn estimate(
+        &self,
+        estimates: &[DecoupledEstimate],
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize, StudyError> {
+        let found = estimates.iter().position(|e| &e.name == name.get_ref());
+        let names = estimates.iter().map(|e| e.name.as_str());
+        let kinds = "[[decoupled]] estimates";
+        self.named(found, name, key, "estimate", kinds, names)
     }
 
     /// A [`StudyError::Syntax`] from the TOML parser's error, its Rust type names turned into

@@ -148,4 +148,15 @@ impl Study {
     pub fn case_index(&self, name: &str) -> Option<usize> {
         self.cases.iter().position(|c| c.name == name)
     }
+
+    /// Index of a case named on the command line (`--case`), or the message that lists the
+    /// cases ([`Locator::case`] does the same for names in the file).
+    pub fn case_named(&self, name: &str) -> Result<usize, String> {
+        self.case_index(name).ok_or_else(|| {
+            format!(
+                "--case: unknown case `{name}`; the cases are {}",
+                error::list(self.cases.iter().map(|c| c.name.as_str()))
+            )
+        })
+    }
 }

@@ -140,26 +140,7 @@ impl Context<'_> {
 
     pub fn run(&self, spec: &SimulationSpec) -> Result<Simulation> {
         let case = match &spec.case {
-            Some(c) => self
-                .cases
-                .iter()
-                .position(|k| &k.name == c.get_ref())
-                .map_or_else(
-                    || {
-                        let names: Vec<String> =
-                            self.cases.iter().map(|k| format!("`{}`", k.name)).collect();
-                        self.err(
-                            c.span(),
-                            "simulation.case",
-                            format!(
-                                "unknown case `{}`; the cases are {}",
-                                c.get_ref(),
-                                names.join(", ")
-                            ),
-                        )
-                    },
-                    Ok,
-                )?,
+            Some(c) => self.loc.case(self.cases, c, "simulation.case")?,
             None => 0,
         };
         let duration = match &spec.duration {

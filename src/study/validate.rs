@@ -749,23 +749,7 @@ impl Validator<'_> {
         else {
             return Ok(0);
         };
-        cases
-            .iter()
-            .position(|c| &c.name == name.get_ref())
-            .map_or_else(
-                || {
-                    self.err(
-                        span(name),
-                        "summary.damping_case",
-                        format!(
-                            "unknown case `{}`; the cases are {}",
-                            name.get_ref(),
-                            list(cases.iter().map(|c| c.name.as_str()))
-                        ),
-                    )
-                },
-                Ok,
-            )
+        self.loc.case(cases, name, "summary.damping_case")
     }
 
     fn decoupled(&self, net: &Network) -> Result<Vec<DecoupledEstimate>> {

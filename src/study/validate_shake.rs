@@ -528,31 +528,10 @@ impl Validator<'_> {
         outputs: &[Probe],
     ) -> Result<MobilityReduction> {
         let key = "mobility_reduction";
-        if !outputs.iter().any(|o| &o.name == m.output.get_ref()) {
-            let names: Vec<String> = outputs.iter().map(|o| format!("`{}`", o.name)).collect();
-            return self.err(
-                span(&m.output),
-                &format!("{key}.output"),
-                format!(
-                    "unknown output `{}`; the outputs are {}",
-                    m.output.get_ref(),
-                    names.join(", ")
-                ),
-            );
-        }
+        self.loc
+            .output(outputs, &m.output, &format!("{key}.output"))?;
         for (k, c) in [("from_case", &m.from_case), ("to_case", &m.to_case)] {
-            if !cases.iter().any(|x| &x.name == c.get_ref()) {
-                let names: Vec<String> = cases.iter().map(|x| format!("`{}`", x.name)).collect();
-                return self.err(
-                    span(c),
-                    &format!("{key}.{k}"),
-                    format!(
-                        "unknown case `{}`; the cases are {}",
-                        c.get_ref(),
-                        names.join(", ")
-                    ),
-                );
-            }
+            self.loc.case(cases, c, &format!("{key}.{k}"))?;
         }
         let mut rows = Vec::new();
         for (i, r) in m.rows.iter().enumerate() {
