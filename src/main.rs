@@ -4,13 +4,94 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 
+use shake::analysis::comfort::Weighting;
 use shake::analysis::identify::{Estimator, Settings as IdentifySettings, Treatment};
 use shake::analysis::spectra::Method;
+use shake::commands::linearise::Method as LineariseMethod;
 use shake::commands::{self, IdentifyOptions, JobError, ResponseColumn, SimulateOptions};
 use shake::report::{write_artifacts, Artifacts};
 use shake::study::{FrequencyGrid, Study};
+use shake::units::UnitSystem;
+
+/// A command-line spelling of a library enum: clap parses and lists the values, `From` hands
+/// the library its own type.
+macro_rules! arg_enum {
+    ($(#[$doc:meta])* $name:ident => $target:ty { $($(#[$vdoc:meta])* $variant:ident => $to:expr),+ $(,)? }) => {
+        $(#[$doc])*
+        #[derive(Clone, Copy, Debug, ValueEnum)]
+        #[value(rename_all = "kebab-case")]
+        enum $name {
+            $($(#[$vdoc])* $variant),+
+        }
+
+        impl From<$name> for $target {
+            fn from(v: $name) -> $target {
+                match v {
+                    $($name::$variant => $to),+
+                }
+            }
+        }
+    };
+}
+
+arg_enum!(
+    /// Transform of `identify`.
+    MethodArg => Method {
+        /// Zero-padded FFT.
+        Fft => Method::Fft,
+        /// DAMP17's staircase sum, eqs 3.6.1(3)–(5).
+        Staircase => Method::Staircase,
+    }
+);
+arg_enum!(
+    /// FRF estimator of `identify`.
+    EstimatorArg => Estimator {
+        /// G_fy / G_ff.
+        H1 => Estimator::H1,
+        /// G_yy / G_yf.
+        H2 => Estimator::H2,
+    }
+);
+arg_enum!(
+    /// Record treatment of `identify`.
+    TreatmentArg => Treatment {
+        /// Step if the force ends away from zero.
+        Auto => Treatment::Auto,
+        /// Drop test: difference the records.
+        Step => Treatment::Step,
+        /// Transform as recorded.
+        Impact => Treatment::Impact,
+    }
+);
+arg_enum!(
+    /// ISO 2631-1 frequency weighting of `comfort`.
+    WeightingArg => Weighting {
+        /// Vertical.
+        Wk => Weighting::Wk,
+        /// Horizontal.
+        Wd => Weighting::Wd,
+    }
+);
+arg_enum!(
+    /// Unit system of a data file.
+    UnitsArg => UnitSystem {
+        /// m, N, s.
+        Si => UnitSystem::Si,
+        /// in, lbf, s.
+        Imperial => UnitSystem::Imperial,
+    }
+);
+arg_enum!(
+    /// Linearisation method of `linearise`.
+    LineariseMethodArg => LineariseMethod {
+        /// Eq. 3.2.1(6): (A_E + A_C)/K².
+        ThesisArea => LineariseMethod::ThesisArea,
+        /// Equal energy per sinusoidal cycle.
+        Harmonic => LineariseMethod::Harmonic,
+    }
+);
 
 #[derive(Parser)]
 #[command(
@@ -94,14 +175,14 @@ struct IdentifyArgs {
     #[arg(long, default_value_t = 15)]
     mean_samples: usize,
     /// fft (zero-padded FFT) or staircase (DAMP17's sum, eqs 3.6.1(3)–(5)).
-    #[arg(long, default_value = "fft", value_parser = ["fft", "staircase"])]
-    method: String,
+    #[arg(long, value_enum, default_value_t = MethodArg::Fft)]
+    method: MethodArg,
     /// h1 or h2 (with several records).
-    #[arg(long, default_value = "h1", value_parser = ["h1", "h2"])]
-    estimator: String,
+    #[arg(long, value_enum, default_value_t = EstimatorArg::H1)]
+    estimator: EstimatorArg,
     /// auto, step (drop test: difference the records) or impact.
-    #[arg(long, default_value = "auto", value_parser = ["auto", "step", "impact"])]
-    treatment: String,
+    #[arg(long, value_enum, default_value_t = TreatmentArg::Auto)]
+    treatment: TreatmentArg,
     /// Zero the force after its pulse.
     #[arg(long)]
     force_window: bool,
@@ -138,12 +219,12 @@ struct ComfortArgs {
     /// The time column, s.
     #[arg(long, default_value = "time")]
     time_column: String,
-    /// wk (vertical, default) or wd (horizontal).
-    #[arg(long)]
-    weighting: Option<String>,
-    /// Units of the acceleration: si (m/s², default) or imperial (in/s²).
-    #[arg(long)]
-    units: Option<String>,
+    /// wk (vertical) or wd (horizontal).
+    #[arg(long, value_enum, ignore_case = true, default_value_t = WeightingArg::Wk)]
+    weighting: WeightingArg,
+    /// Units of the acceleration: si (m/s²) or imperial (in/s²).
+    #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
+    units: UnitsArg,
     /// Output folder [default: reports/<record file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -156,9 +237,10 @@ struct LineariseArgs {
     /// Output folder [default: reports/<input file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
-    /// thesis-area (eq. 3.2.1(6), (A_E + A_C)/K²) or harmonic (equal energy per cycle).
-    #[arg(long)]
-    method: Option<String>,
+    /// thesis-area (eq. 3.2.1(6), (A_E + A_C)/K²; default) or harmonic (equal energy per
+    /// cycle).
+    #[arg(long, value_enum)]
+    method: Option<LineariseMethodArg>,
     /// Velocity limit K [default: the last row's velocity].
     #[arg(long)]
     velocity_limit: Option<f64>,
@@ -184,14 +266,14 @@ struct LineariseArgs {
     #[arg(long)]
     per_axle: Option<f64>,
     /// Units of the file: imperial (lbf, in, s; default) or si.
-    #[arg(long)]
-    units: Option<String>,
+    #[arg(long, value_enum)]
+    units: Option<UnitsArg>,
 }
 
 impl LineariseArgs {
     fn options(&self) -> commands::linearise::LineariseOptions {
         commands::linearise::LineariseOptions {
-            method: self.method.clone(),
+            method: self.method.map(Into::into),
             velocity_limit: self.velocity_limit,
             amplitude: self.amplitude,
             friction: self.friction,
@@ -200,7 +282,7 @@ impl LineariseArgs {
             mass: self.mass,
             angle_deg: self.angle_deg,
             per_axle: self.per_axle,
-            units: self.units.clone(),
+            units: self.units.map(Into::into),
         }
     }
 }
@@ -251,21 +333,9 @@ fn identify(args: &IdentifyArgs) -> ExitCode {
         responses: args.responses.clone(),
         settings: IdentifySettings {
             mean_samples: args.mean_samples,
-            method: if args.method == "staircase" {
-                Method::Staircase
-            } else {
-                Method::Fft
-            },
-            treatment: match args.treatment.as_str() {
-                "step" => Treatment::Step,
-                "impact" => Treatment::Impact,
-                _ => Treatment::Auto,
-            },
-            estimator: if args.estimator == "h2" {
-                Estimator::H2
-            } else {
-                Estimator::H1
-            },
+            method: args.method.into(),
+            treatment: args.treatment.into(),
+            estimator: args.estimator.into(),
             force_window: args.force_window,
             exponential_tau: args.exp_window,
             band: args.band,
@@ -379,8 +449,8 @@ fn main() -> ExitCode {
             let options = commands::ComfortOptions {
                 column: a.column.clone(),
                 time_column: Some(a.time_column.clone()),
-                weighting: a.weighting.clone(),
-                units: a.units.clone(),
+                weighting: a.weighting.into(),
+                units: a.units.into(),
             };
             commands::comfort(&a.record, &options)
         }),

@@ -12,16 +12,16 @@ use super::JobError;
 use crate::record::{read_columns, RecordError};
 
 /// Options as typed.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct ComfortOptions {
     /// The acceleration column.
     pub column: String,
     /// The time column [default `time`].
     pub time_column: Option<String>,
-    /// `wk` (default) or `wd`.
-    pub weighting: Option<String>,
-    /// `si` (default) or `imperial`: only labels the units.
-    pub units: Option<String>,
+    /// The frequency weighting.
+    pub weighting: Weighting,
+    /// Units of the acceleration: only labels the results.
+    pub units: UnitSystem,
 }
 
 /// Relative spread of the time step tolerated as "fixed" (logged clocks print rounded times).
@@ -29,21 +29,7 @@ const STEP_TOLERANCE: f64 = 1e-3;
 
 /// Run the job.
 pub fn comfort(record: &Path, options: &ComfortOptions) -> Result<Artifacts, JobError> {
-    let weighting = match options.weighting.as_deref() {
-        None => Weighting::Wk,
-        Some(w) => Weighting::parse(w).ok_or_else(|| {
-            JobError::Argument(format!("--weighting: expected wk or wd, found {w}"))
-        })?,
-    };
-    let units = match options.units.as_deref() {
-        None | Some("si") => UnitSystem::Si,
-        Some("imperial") => UnitSystem::Imperial,
-        Some(u) => {
-            return Err(JobError::Argument(format!(
-                "--units: expected si or imperial, found {u}"
-            )))
-        }
-    };
+    let (weighting, units) = (options.weighting, options.units);
     let time = options.time_column.as_deref().unwrap_or("time");
     let cols = read_columns(record, &[time, options.column.as_str()], 0)?;
     let at = |row: usize, message: String| RecordError::Shape {

@@ -14,8 +14,8 @@ use crate::commands::JobError;
 /// Options as typed (all optional; checked by [`run`]).
 #[derive(Clone, Debug, Default)]
 pub struct LineariseOptions {
-    /// `thesis-area` or `harmonic`.
-    pub method: Option<String>,
+    /// The method [default: thesis-area].
+    pub method: Option<Method>,
     /// K.
     pub velocity_limit: Option<f64>,
     /// V of the harmonic method.
@@ -32,8 +32,8 @@ pub struct LineariseOptions {
     pub angle_deg: Option<f64>,
     /// Dampers per axle.
     pub per_axle: Option<f64>,
-    /// `imperial` (default) or `si`.
-    pub units: Option<String>,
+    /// Units of the file [default: imperial].
+    pub units: Option<UnitSystem>,
 }
 
 impl LineariseOptions {
@@ -74,23 +74,8 @@ pub fn run(input: &Path, options: &LineariseOptions) -> Result<Artifacts, JobErr
         }
         return linearise_plan(&load_plan(input)?);
     }
-    let method = match options.method.as_deref() {
-        None => Method::ThesisArea,
-        Some(m) => Method::parse(m).ok_or_else(|| {
-            JobError::Argument(format!(
-                "--method: expected thesis-area or harmonic, found {m}"
-            ))
-        })?,
-    };
-    let units = match options.units.as_deref() {
-        None | Some("imperial") => UnitSystem::Imperial,
-        Some("si") => UnitSystem::Si,
-        Some(u) => {
-            return Err(JobError::Argument(format!(
-                "--units: expected imperial or si, found {u}"
-            )))
-        }
-    };
+    let method = options.method.unwrap_or(Method::ThesisArea);
+    let units = options.units.unwrap_or(UnitSystem::Imperial);
     if method == Method::ThesisArea && options.amplitude.is_some() {
         return Err(JobError::Argument(
             "--amplitude applies to --method harmonic; the thesis-area method uses --velocity-limit".into(),
