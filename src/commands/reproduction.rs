@@ -40,30 +40,32 @@ fn known(values: &BTreeMap<String, f64>) -> String {
         .join(", ")
 }
 
-/// reproduction.csv and its markdown form, for the seeds whose quantity is in `values`;
-/// `strict` makes an unknown quantity an error (a command that computes everything the study
-/// can name), otherwise such seeds are left to the command that computes them.
-pub fn reproduction(
+/// A seed beside the quantity it names: one row of reproduction.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReproductionRow {
+    /// The quantity's name.
+    pub quantity: String,
+    /// The printed (thesis) value.
+    pub seed: f64,
+    /// This tool's value.
+    pub computed: f64,
+    /// (computed − seed) / seed.
+    pub relative_difference: f64,
+    /// Why the two differ, where they do.
+    pub note: String,
+    /// Where the thesis prints it.
+    pub source: String,
+}
+
+/// The seeds whose quantity is in `values`; `strict` makes an unknown quantity an error (a
+/// command that computes everything the study can name), otherwise such seeds are left to
+/// the command that computes them.
+pub fn rows(
     study: &Study,
     values: &BTreeMap<String, f64>,
     strict: bool,
-) -> Result<(Table, Table), JobError> {
-    let mut csv = Table::new(&[
-        "quantity",
-        "seed",
-        "computed",
-        "relative_difference",
-        "note",
-        "source",
-    ]);
-    let mut md = Table::new(&[
-        "quantity",
-        "thesis",
-        "computed",
-        "difference",
-        "source",
-        "note",
-    ]);
+) -> Result<Vec<ReproductionRow>, JobError> {
+    let mut rows = Vec::new();
     for s in &study.seeds {
         let Some(&computed) = values.get(&s.quantity) else {
             if strict {
@@ -82,23 +84,89 @@ pub fn reproduction(
             }
             continue;
         };
-        let rel = (computed - s.value) / s.value;
+        rows.push(ReproductionRow {
+            quantity: s.quantity.clone(),
+            seed: s.value,
+            computed,
+            relative_difference: (computed - s.value) / s.value,
+            note: s.note.clone(),
+            source: s.source.clone(),
+        });
+    }
+    Ok(rows)
+}
+
+/// reproduction.csv.
+pub fn csv_table(rows: &[ReproductionRow]) -> Table {
+    let mut csv = Table::new(&[
+        "quantity",
+        "seed",
+        "computed",
+        "relative_difference",
+        "note",
+        "source",
+    ]);
+    for r in rows {
         csv.push(vec![
-            s.quantity.clone(),
-            num(s.value),
-            num(computed),
-            num(rel),
-            s.note.clone(),
-            s.source.clone(),
-        ]);
-        md.push(vec![
-            format!("`{}`", s.quantity),
-            num(s.value),
-            sig(computed, 4),
-            format!("{:+.1}%", rel * 100.0),
-            s.source.clone(),
-            s.note.clone(),
+            r.quantity.clone(),
+            num(r.seed),
+            num(r.computed),
+            num(r.relative_difference),
+            r.note.clone(),
+            r.source.clone(),
         ]);
     }
-    Ok((csv, md))
+    csv
+}
+
+/// The percentage difference as the reports print it.
+fn percent(r: &ReproductionRow) -> String {
+    format!("{:+.1}%", r.relative_difference * 100.0)
+}
+
+/// The report's table.
+pub fn markdown_table(rows: &[ReproductionRow]) -> Table {
+    let mut md = Table::new(&[
+        "quantity",
+        "thesis",
+        "computed",
+        "difference",
+        "source",
+        "note",
+    ]);
+    for r in rows {
+        md.push(vec![
+            format!("`{}`", r.quantity),
+            num(r.seed),
+            sig(r.computed, 4),
+            percent(r),
+            r.source.clone(),
+            r.note.clone(),
+        ]);
+    }
+    md
+}
+
+/// The console's table.
+pub fn console_table(rows: &[ReproductionRow]) -> Table {
+    let mut t = Table::new(&["quantity", "thesis", "computed", "difference"]);
+    for r in rows {
+        t.push(vec![
+            r.quantity.clone(),
+            num(r.seed),
+            sig(r.computed, 4),
+            percent(r),
+        ]);
+    }
+    t
+}
+
+/// reproduction.csv and its markdown form (see [`rows`]).
+pub fn reproduction(
+    study: &Study,
+    values: &BTreeMap<String, f64>,
+    strict: bool,
+) -> Result<(Table, Table), JobError> {
+    let rows = rows(study, values, strict)?;
+    Ok((csv_table(&rows), markdown_table(&rows)))
 }

@@ -1,6 +1,9 @@
 //! `optimise summary`: decoupled estimates (eqs 3.3, 3.4), exact two-DOF bounce/pitch
 //! systems (A.2.3, A.2.4), coupled modes, and the reproduction table of the study's seeds →
 //! decoupled.csv, reproduction.csv, summary.md (report.md is the main job's).
+//!
+//! [`run`] computes a [`Summary`] (with the shake sections of [`super::shake_summary`] and
+//! the seeds of [`super::reproduction`]); [`render`] turns it into files and console text.
 
 use std::collections::BTreeMap;
 
@@ -10,8 +13,11 @@ use crate::report::markdown::Markdown;
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::Study;
+use crate::units::UnitSystem;
 
 use super::modes::undamped;
+use super::reproduction::{self, ReproductionRow};
+use super::shake_summary::{self, ShakeSummary};
 use super::JobError;
 
 /// Everything `summary` computes, by the quantity names seeds refer to.
@@ -75,7 +81,7 @@ pub fn quantities(study: &Study) -> Result<Quantities, JobError> {
             );
         }
     }
-    super::shake_summary::add_quantities(study, &mut values)?;
+    shake_summary::add_quantities(study, &mut values)?;
     Ok(Quantities {
         decoupled: dec,
         bounce_pitch: bp,
@@ -83,14 +89,39 @@ pub fn quantities(study: &Study) -> Result<Quantities, JobError> {
     })
 }
 
-/// Run the job.
-pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
-    let q = quantities(study)?;
-    let mut values = q.values.clone();
+/// Everything `summary` reports.
+pub struct Summary {
+    /// The computed quantities (without the derived ones, which only seeds use).
+    pub quantities: Quantities,
+    /// The seeds beside what they name.
+    pub reproduction: Vec<ReproductionRow>,
+    /// Tables 5.1 and 5.2 of the shake model.
+    pub shake: ShakeSummary,
+}
+
+/// Compute the summary.
+pub fn run(study: &Study) -> Result<Summary, JobError> {
+    let quantities = quantities(study)?;
+    let mut values = quantities.values.clone();
     // Seeds and derived quantities only `mounts` computes are left to it.
     let strict = study.optimisation.is_none() && study.den_hartog.is_none();
-    super::reproduction::add_derived(study, &mut values, strict)?;
-    let (reproduction, repro_md) = super::reproduction::reproduction(study, &values, strict)?;
+    reproduction::add_derived(study, &mut values, strict)?;
+    let reproduction = reproduction::rows(study, &values, strict)?;
+    let shake = shake_summary::run(study)?;
+    Ok(Summary {
+        quantities,
+        reproduction,
+        shake,
+    })
+}
+
+/// Run the job.
+pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
+    Ok(render(study, &run(study)?))
+}
+
+/// decoupled.csv: the decoupled estimates, the bounce/pitch modes and the shake estimates.
+fn decoupled_csv(study: &Study, q: &Quantities) -> Table {
     let mut table = Table::new(&[
         "name",
         "frequency_hz",
@@ -101,7 +132,42 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
         "effective_mass",
         "mass_ratio",
     ]);
-    let mut dec_md = Table::new(&[
+    let blank = String::new;
+    for d in &q.decoupled {
+        table.push(vec![
+            d.name.clone(),
+            num(d.frequency_hz),
+            num(d.damping_factor),
+            num(d.damping_factor_at_own_frequency),
+            d.critical_rate.map(num).unwrap_or_default(),
+            blank(),
+            blank(),
+            blank(),
+        ]);
+    }
+    for b in &q.bounce_pitch {
+        for (i, m) in b.modes.iter().enumerate() {
+            table.push(vec![
+                format!("{}_{}", b.name, i + 1),
+                num(m.frequency_hz),
+                blank(),
+                blank(),
+                blank(),
+                num(m.centre_of_oscillation),
+                blank(),
+                blank(),
+            ]);
+        }
+    }
+    for r in shake_summary::decoupled_rows(study, &q.values) {
+        table.push(r);
+    }
+    table
+}
+
+/// The decoupled estimates as the report and the console show them.
+fn decoupled_text(q: &Quantities) -> Table {
+    let mut t = Table::new(&[
         "estimate",
         "frequency (Hz)",
         "damping factor η",
@@ -109,18 +175,7 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
         "critical rate",
     ]);
     for d in &q.decoupled {
-        let crit = d.critical_rate.map(num).unwrap_or_default();
-        table.push(vec![
-            d.name.clone(),
-            num(d.frequency_hz),
-            num(d.damping_factor),
-            num(d.damping_factor_at_own_frequency),
-            crit.clone(),
-            String::new(),
-            String::new(),
-            String::new(),
-        ]);
-        dec_md.push(vec![
+        t.push(vec![
             d.name.clone(),
             sig(d.frequency_hz, 4),
             sig(d.damping_factor, 3),
@@ -128,20 +183,15 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
             d.critical_rate.map(|c| sig(c, 3)).unwrap_or_default(),
         ]);
     }
-    let mut bp_md = Table::new(&["system", "mode", "frequency (Hz)", "centre of oscillation"]);
+    t
+}
+
+/// The bounce/pitch modes as the report and the console show them.
+fn bounce_pitch_text(study: &Study, q: &Quantities) -> Table {
+    let mut t = Table::new(&["system", "mode", "frequency (Hz)", "centre of oscillation"]);
     for b in &q.bounce_pitch {
         for (i, m) in b.modes.iter().enumerate() {
-            table.push(vec![
-                format!("{}_{}", b.name, i + 1),
-                num(m.frequency_hz),
-                String::new(),
-                String::new(),
-                String::new(),
-                num(m.centre_of_oscillation),
-                String::new(),
-                String::new(),
-            ]);
-            bp_md.push(vec![
+            t.push(vec![
                 b.name.clone(),
                 (i + 1).to_string(),
                 sig(m.frequency_hz, 4),
@@ -153,9 +203,11 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
             ]);
         }
     }
-    for r in super::shake_summary::decoupled_rows(study, &q.values) {
-        table.push(r);
-    }
+    t
+}
+
+/// summary.md up to the shake sections.
+fn report_head(study: &Study, q: &Quantities, dec: &Table, bp: &Table) -> Markdown {
     let case = &study.cases[study.summary_case];
     let mut md = Markdown::new(&format!("{} — summary", study.name));
     md.para(&format!(
@@ -164,8 +216,8 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
          of oscillation is the station of the mode's node.",
         study.path.display(),
         match study.units {
-            crate::units::UnitSystem::Imperial => "imperial",
-            crate::units::UnitSystem::Si => "SI",
+            UnitSystem::Imperial => "imperial",
+            UnitSystem::Si => "SI",
         },
         study.units.length(),
         study.units.force(),
@@ -173,12 +225,11 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
         case.name
     ));
     if !q.decoupled.is_empty() {
-        md.heading("Decoupled estimates (eqs 3.3, 3.4)")
-            .table(&dec_md);
+        md.heading("Decoupled estimates (eqs 3.3, 3.4)").table(dec);
     }
     if !q.bounce_pitch.is_empty() {
         md.heading("Two-DOF bounce/pitch systems, solved exactly")
-            .table(&bp_md);
+            .table(bp);
     }
     let mut modes_md = Table::new(&["mode", "undamped (Hz)"]);
     for (k, v) in q.values.iter().filter(|(k, _)| k.ends_with(".undamped_hz")) {
@@ -188,14 +239,17 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
         ]);
     }
     md.heading("Coupled undamped modes").table(&modes_md);
-    let mut out = Artifacts::default();
-    super::shake_summary::report(study, &q.values, &mut md, &mut out)?;
-    if !repro_md.rows.is_empty() {
+    md
+}
+
+/// summary.md after the shake sections: reproduction, FRF plots, notes.
+fn report_tail(study: &Study, rows: &[ReproductionRow], md: &mut Markdown) {
+    if !rows.is_empty() {
         md.heading("Reproduction of the thesis").para(
             "`thesis` is the printed value, `computed` this tool's exact evaluation of the same \
              inputs; the note says why they differ where they do.",
         );
-        md.table(&repro_md);
+        md.table(&reproduction::markdown_table(rows));
     }
     if !study.outputs.is_empty() {
         md.heading("Transfer mobilities").para(&format!(
@@ -212,29 +266,34 @@ pub fn summary(study: &Study) -> Result<Artifacts, JobError> {
             md.para(&format!("- {n}"));
         }
     }
-    out.file("decoupled.csv", table.to_csv());
-    if !reproduction.rows.is_empty() {
-        out.file("reproduction.csv", reproduction.to_csv());
+}
+
+/// The files and console text of a computed summary.
+pub fn render(study: &Study, s: &Summary) -> Artifacts {
+    let q = &s.quantities;
+    let dec = decoupled_text(q);
+    let bp = bounce_pitch_text(study, q);
+    let mut md = report_head(study, q, &dec, &bp);
+    let mut out = Artifacts::default();
+    shake_summary::render(study, &q.values, &s.shake, &mut md, &mut out);
+    report_tail(study, &s.reproduction, &mut md);
+    out.file("decoupled.csv", decoupled_csv(study, q).to_csv());
+    if !s.reproduction.is_empty() {
+        out.file(
+            "reproduction.csv",
+            reproduction::csv_table(&s.reproduction).to_csv(),
+        );
     }
     out.file("summary.md", md.finish());
-    let mut console = format!("{}: summary\n{}", study.name, dec_md.to_text());
+    let mut console = format!("{}: summary\n{}", study.name, dec.to_text());
     if !q.bounce_pitch.is_empty() {
         console.push('\n');
-        console.push_str(&bp_md.to_text());
+        console.push_str(&bp.to_text());
     }
-    if !repro_md.rows.is_empty() {
-        let mut t = Table::new(&["quantity", "thesis", "computed", "difference"]);
-        for r in &repro_md.rows {
-            t.push(vec![
-                r[0].trim_matches('`').to_string(),
-                r[1].clone(),
-                r[2].clone(),
-                r[3].clone(),
-            ]);
-        }
+    if !s.reproduction.is_empty() {
         console.push('\n');
-        console.push_str(&t.to_text());
+        console.push_str(&reproduction::console_table(&s.reproduction).to_text());
     }
     out.console = console;
-    Ok(out)
+    out
 }
