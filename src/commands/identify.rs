@@ -2,6 +2,10 @@
 //! frf.csv (with coherence), peaks.csv (half-power damping, corrected for an exponential
 //! window) and one SVG per response, overlaid on the study's model when one is given
 //! (figs 4.29–4.32 against figs 3.5–3.10).
+//!
+//! [`run`] reads the records, estimates H and sweeps the model ([`Identified`]); [`render`]
+//! writes the tables and plots. Below: `analysis::identify` (the estimators), `record` (the
+//! CSV reader).
 
 use std::path::PathBuf;
 
@@ -9,7 +13,7 @@ use nalgebra::Complex;
 
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::identify::{
-    half_power_peaks, identify as estimate, Channels, Estimator, Settings,
+    half_power_peaks, identify as estimate, Channels, Estimate, Estimator, IdentifiedPeak, Settings,
 };
 use crate::record::read_columns;
 use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
@@ -47,9 +51,35 @@ pub struct IdentifyOptions {
     pub case: Option<String>,
 }
 
-/// Run the job; `study` adds the model's transfer mobility to the plots.
-pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifacts, JobError> {
-    let s = &opts.settings;
+/// A model's |H| over the identified frequencies under one case: (case name, points).
+pub type ModelCurve = (String, Vec<(f64, f64)>);
+
+/// One response channel's result.
+pub struct IdentifiedResponse {
+    /// The output's name (the study output, or the column).
+    pub label: String,
+    /// Half-power peaks of the measured |H|.
+    pub peaks: Vec<IdentifiedPeak>,
+    /// The model's |H| over the same frequencies, per case: (case name, points).
+    pub model: Vec<ModelCurve>,
+}
+
+/// Everything `identify` found.
+pub struct Identified {
+    /// The `case` column: the estimate's name.
+    pub name: String,
+    /// `ratio` (one record), `h1` or `h2`.
+    pub estimator: &'static str,
+    /// Record names, in order.
+    pub records: Vec<String>,
+    /// The estimate.
+    pub estimate: Estimate,
+    /// Per response column.
+    pub responses: Vec<IdentifiedResponse>,
+}
+
+/// Settings a user can get wrong that clap cannot check.
+fn check_settings(s: &Settings) -> Result<(), JobError> {
     if s.band.1 <= s.band.0 || s.band.0 < 0.0 || !s.band.1.is_finite() {
         return Err(JobError::Argument(format!(
             "--band: expected 0 ≤ START < STOP, found {}:{}",
@@ -63,11 +93,16 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
             )));
         }
     }
+    Ok(())
+}
+
+/// The records' time, force and response columns, each checked for even sampling.
+fn read_records(opts: &IdentifyOptions) -> Result<Vec<Channels>, JobError> {
     let mut columns: Vec<&str> = vec![&opts.time, &opts.force];
     columns.extend(opts.responses.iter().map(|r| r.column.as_str()));
     let mut records = Vec::with_capacity(opts.records.len());
     for path in &opts.records {
-        let cols = read_columns(path, &columns, s.mean_samples + 2)?;
+        let cols = read_columns(path, &columns, opts.settings.mean_samples + 2)?;
         let dt = cols.even_step(0)?;
         records.push(Channels {
             name: path
@@ -79,27 +114,38 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
             responses: cols.values[2..].to_vec(),
         });
     }
-    // Each response must name a study output when there is a study to compare with.
-    let model_outputs: Vec<Option<usize>> = match study {
-        Some(st) => opts
-            .responses
-            .iter()
-            .map(|r| {
-                let name = r.output.as_deref().unwrap_or(&r.column);
-                st.outputs.iter().position(|o| o.name == name).map(Some).ok_or_else(|| {
-                    let names: Vec<String> = st.outputs.iter().map(|o| format!("`{}`", o.name)).collect();
-                    JobError::Argument(format!(
-                        "--response {}: `{name}` is not an output of {}; the outputs are {} (write COLUMN=OUTPUT to pair them)",
-                        r.column,
-                        st.path.display(),
-                        names.join(", ")
-                    ))
-                })
-            })
-            .collect::<Result<_, _>>()?,
-        None => vec![None; opts.responses.len()],
+    Ok(records)
+}
+
+/// The study output each response is compared with (each must name one when there is a
+/// study to compare with).
+fn model_outputs(
+    opts: &IdentifyOptions,
+    study: Option<&Study>,
+) -> Result<Vec<Option<usize>>, JobError> {
+    let Some(st) = study else {
+        return Ok(vec![None; opts.responses.len()]);
     };
-    let cases: Vec<usize> = match (study, &opts.case) {
+    opts.responses
+        .iter()
+        .map(|r| {
+            let name = r.output.as_deref().unwrap_or(&r.column);
+            st.outputs.iter().position(|o| o.name == name).map(Some).ok_or_else(|| {
+                let names: Vec<String> = st.outputs.iter().map(|o| format!("`{}`", o.name)).collect();
+                JobError::Argument(format!(
+                    "--response {}: `{name}` is not an output of {}; the outputs are {} (write COLUMN=OUTPUT to pair them)",
+                    r.column,
+                    st.path.display(),
+                    names.join(", ")
+                ))
+            })
+        })
+        .collect()
+}
+
+/// The study cases drawn: `--case`, or all of them.
+fn model_cases(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Vec<usize>, JobError> {
+    Ok(match (study, &opts.case) {
         (Some(st), Some(name)) => vec![st.case_named(name).map_err(|message| {
             JobError::Study(StudyError::Model {
                 path: st.path.clone(),
@@ -108,7 +154,40 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         })?],
         (Some(st), None) => (0..st.cases.len()).collect(),
         (None, _) => Vec::new(),
-    };
+    })
+}
+
+/// |H| of study output `output` under each of `cases` at `frequencies`.
+fn model_curves(
+    st: &Study,
+    output: usize,
+    cases: &[usize],
+    frequencies: &[f64],
+) -> Result<Vec<ModelCurve>, JobError> {
+    let m = st.model();
+    let load = m.unit_load_vector(&st.network, st.load.at);
+    let probe = [st.outputs[output].clone()];
+    let mut curves = Vec::with_capacity(cases.len());
+    for &c in cases {
+        let engine = FrfEngine::new(&m, &st.network, &st.cases[c], &load, &probe);
+        let resp: Vec<Vec<Complex<f64>>> = engine.sweep(frequencies)?;
+        let curve: Vec<(f64, f64)> = frequencies
+            .iter()
+            .zip(&resp)
+            .map(|(&f, h)| (f, h[0].norm()))
+            .collect();
+        curves.push((st.cases[c].name.clone(), curve));
+    }
+    Ok(curves)
+}
+
+/// Identify the transfer mobilities; `study` adds the model's to compare with.
+pub fn run(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Identified, JobError> {
+    let s = &opts.settings;
+    check_settings(s)?;
+    let records = read_records(opts)?;
+    let outputs = model_outputs(opts, study)?;
+    let cases = model_cases(opts, study)?;
     let est = estimate(&records, s).map_err(|e| JobError::Argument(e.to_string()))?;
     let name = opts.name.clone().unwrap_or_else(|| {
         if records.len() == 1 {
@@ -122,6 +201,35 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         (_, Estimator::H1) => "h1",
         (_, Estimator::H2) => "h2",
     };
+    let mut responses = Vec::with_capacity(opts.responses.len());
+    for (o, r) in opts.responses.iter().enumerate() {
+        let model = match (study, outputs[o]) {
+            (Some(st), Some(i)) => model_curves(st, i, &cases, &est.frequencies_hz)?,
+            _ => Vec::new(),
+        };
+        responses.push(IdentifiedResponse {
+            label: r.output.clone().unwrap_or_else(|| r.column.clone()),
+            peaks: half_power_peaks(&est.frequencies_hz, &est.h[o], s.exponential_tau),
+            model,
+        });
+    }
+    Ok(Identified {
+        name,
+        estimator,
+        records: records.into_iter().map(|r| r.name).collect(),
+        estimate: est,
+        responses,
+    })
+}
+
+/// Run the job; `study` adds the model's transfer mobility to the plots.
+pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifacts, JobError> {
+    render(&run(opts, study)?, &opts.settings)
+}
+
+/// frf.csv: every response at every frequency, with coherence.
+fn frf_table(id: &Identified) -> Table {
+    let est = &id.estimate;
     let mut frf = Table::new(&[
         "case",
         "output",
@@ -131,6 +239,25 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         "coherence",
         "estimator",
     ]);
+    for (o, r) in id.responses.iter().enumerate() {
+        for (k, &f) in est.frequencies_hz.iter().enumerate() {
+            let h = est.h[o][k];
+            frf.push(vec![
+                id.name.clone(),
+                r.label.clone(),
+                num(f),
+                num(h.norm()),
+                num(h.arg().to_degrees()),
+                num(est.coherence[o][k]),
+                id.estimator.into(),
+            ]);
+        }
+    }
+    frf
+}
+
+/// peaks.csv and the console's table of each response's largest peak.
+fn peak_tables(id: &Identified) -> (Table, Table) {
     let mut peaks = Table::new(&[
         "case",
         "output",
@@ -140,105 +267,98 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         "measured_damping_ratio",
     ]);
     let mut console = Table::new(&["output", "peak Hz", "|H|", "damping ratio", "model Hz"]);
-    let mut out = Artifacts {
-        warnings: est.warnings.clone(),
-        ..Artifacts::default()
-    };
-    for (o, r) in opts.responses.iter().enumerate() {
-        let label = r.output.clone().unwrap_or_else(|| r.column.clone());
-        for (k, &f) in est.frequencies_hz.iter().enumerate() {
-            let h = est.h[o][k];
-            frf.push(vec![
-                name.clone(),
-                label.clone(),
-                num(f),
-                num(h.norm()),
-                num(h.arg().to_degrees()),
-                num(est.coherence[o][k]),
-                estimator.into(),
-            ]);
-        }
-        let found = half_power_peaks(&est.frequencies_hz, &est.h[o], s.exponential_tau);
-        let mut series = vec![Series {
-            label: format!("{name} (measured)"),
-            points: est
-                .frequencies_hz
-                .iter()
-                .zip(&est.h[o])
-                .map(|(&f, h)| (f, h.norm()))
-                .collect(),
-        }];
-        let mut model_peak = String::new();
-        if let (Some(st), Some(out_index)) = (study, model_outputs[o]) {
-            let m = st.model();
-            let load = m.unit_load_vector(&st.network, st.load.at);
-            let probe = [st.outputs[out_index].clone()];
-            for &c in &cases {
-                let engine = FrfEngine::new(&m, &st.network, &st.cases[c], &load, &probe);
-                let resp: Vec<Vec<Complex<f64>>> = engine.sweep(&est.frequencies_hz)?;
-                let curve: Vec<(f64, f64)> = est
-                    .frequencies_hz
-                    .iter()
-                    .zip(&resp)
-                    .map(|(&f, h)| (f, h[0].norm()))
-                    .collect();
-                if c == cases[0] {
-                    if let Some(p) = curve.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
-                        model_peak = sig(p.0, 3);
-                    }
-                }
-                series.push(Series {
-                    label: format!("model: {}", st.cases[c].name),
-                    points: curve,
-                });
-            }
-        }
-        for p in &found {
+    for r in &id.responses {
+        for p in &r.peaks {
             peaks.push(vec![
-                name.clone(),
-                label.clone(),
+                id.name.clone(),
+                r.label.clone(),
                 num(p.frequency_hz),
                 num(p.magnitude),
                 num(p.damping_ratio),
                 num(p.measured_damping_ratio),
             ]);
         }
-        if let Some(p) = found
+        let model_peak = r
+            .model
+            .first()
+            .and_then(|(_, curve)| curve.iter().max_by(|a, b| a.1.total_cmp(&b.1)))
+            .map(|p| sig(p.0, 3))
+            .unwrap_or_default();
+        if let Some(p) = r
+            .peaks
             .iter()
             .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
         {
             console.push(vec![
-                label.clone(),
+                r.label.clone(),
                 sig(p.frequency_hz, 4),
                 sig(p.magnitude, 4),
                 sig(p.damping_ratio, 3),
                 model_peak,
             ]);
         }
-        let title = match s.exponential_tau {
-            Some(tau) => format!("{label}: identified transfer mobility (exponential window τ = {tau} s adds 1/(τω) to each damping ratio)"),
-            None => format!("{label}: identified transfer mobility"),
-        };
-        let svg = render_line_plot(&LinePlot {
-            title: &title,
-            x_label: "frequency, Hz",
-            y_label: &format!("|{label}| per unit force"),
-            x_scale: Scale::Log,
-            y_scale: Scale::Log,
-            series: &series,
-            markers: &[],
-        })?;
-        out.file(format!("identify_{label}.svg"), svg);
     }
-    out.file("frf.csv", frf.to_csv());
+    (peaks, console)
+}
+
+/// One response's plot: measured |H| and the model's per case.
+fn response_plot(id: &Identified, o: usize, tau: Option<f64>) -> Result<String, JobError> {
+    let r = &id.responses[o];
+    let est = &id.estimate;
+    let mut series = vec![Series {
+        label: format!("{} (measured)", id.name),
+        points: est
+            .frequencies_hz
+            .iter()
+            .zip(&est.h[o])
+            .map(|(&f, h)| (f, h.norm()))
+            .collect(),
+    }];
+    for (case, curve) in &r.model {
+        series.push(Series {
+            label: format!("model: {case}"),
+            points: curve.clone(),
+        });
+    }
+    let label = &r.label;
+    let title = match tau {
+        Some(tau) => format!("{label}: identified transfer mobility (exponential window τ = {tau} s adds 1/(τω) to each damping ratio)"),
+        None => format!("{label}: identified transfer mobility"),
+    };
+    Ok(render_line_plot(&LinePlot {
+        title: &title,
+        x_label: "frequency, Hz",
+        y_label: &format!("|{label}| per unit force"),
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series: &series,
+        markers: &[],
+    })?)
+}
+
+/// The files and console text of an identification run with settings `s`.
+pub fn render(id: &Identified, s: &Settings) -> Result<Artifacts, JobError> {
+    let est = &id.estimate;
+    let mut out = Artifacts {
+        warnings: est.warnings.clone(),
+        ..Artifacts::default()
+    };
+    for (o, r) in id.responses.iter().enumerate() {
+        out.file(
+            format!("identify_{}.svg", r.label),
+            response_plot(id, o, s.exponential_tau)?,
+        );
+    }
+    let (peaks, console) = peak_tables(id);
+    out.file("frf.csv", frf_table(id).to_csv());
     out.file("peaks.csv", peaks.to_csv());
-    let treated: Vec<String> = records
+    let treated: Vec<String> = id
+        .records
         .iter()
         .zip(&est.stepped)
         .map(|(r, st)| {
             format!(
-                "{} ({})",
-                r.name,
+                "{r} ({})",
                 if *st {
                     "step: differenced"
                 } else {
@@ -249,8 +369,8 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
         .collect();
     out.console = format!(
         "identified {} response(s) from {} record(s): {}; {} frequencies in {}–{} Hz\n{}",
-        opts.responses.len(),
-        records.len(),
+        id.responses.len(),
+        id.records.len(),
         treated.join(", "),
         est.frequencies_hz.len(),
         s.band.0,
