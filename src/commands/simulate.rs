@@ -1,6 +1,9 @@
 //! `optimise simulate`: the time-domain response of the study's model to the input of its
 //! `[simulation]` section (§4.1.2.1 drop test, a force history, or a road at speed, §8.1) →
 //! simulation.csv and time-history plots like figs 4.22–4.28.
+//!
+//! [`run`] applies the command-line overrides and integrates ([`Simulated`], through
+//! [`Study::simulate`] and `analysis::transient`); [`render`] writes the CSV and the plots.
 
 use crate::analysis::transient::{road_fade_in, TransientRecord};
 use crate::model::nonlinear::{RoadSurface, Simulation, TransientInput};
@@ -102,48 +105,89 @@ fn describe(study: &Study, sim: &Simulation) -> String {
     }
 }
 
-/// Run the job.
-pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobError> {
+/// A finished time-domain run.
+pub struct Simulated {
+    /// The `[simulation]` section with the command-line overrides applied.
+    pub sim: Simulation,
+    /// The record.
+    pub record: TransientRecord,
+    /// Connectors whose rate switches below a frequency in the run's case (the run uses the
+    /// rate above the switch).
+    pub switched: Vec<String>,
+}
+
+/// Integrate the study's model under its `[simulation]` section and `opts`.
+pub fn run(study: &Study, opts: &SimulateOptions) -> Result<Simulated, JobError> {
     let sim = setup(study, opts)?;
-    let switched: Vec<&str> = study.cases[sim.case]
+    let switched = study.cases[sim.case]
         .rates
         .iter()
         .zip(&study.network.connectors)
         .filter(|(r, _)| r.below.is_some())
-        .map(|(_, c)| c.name.as_str())
+        .map(|(_, c)| c.name.clone())
         .collect();
     let record = study.simulate(&sim)?;
+    Ok(Simulated {
+        sim,
+        record,
+        switched,
+    })
+}
+
+/// Run the job.
+pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobError> {
+    render(study, &run(study, opts)?)
+}
+
+/// The files, warnings and console text of a run.
+pub fn render(study: &Study, s: &Simulated) -> Result<Artifacts, JobError> {
     let mut out = Artifacts::default();
-    if !switched.is_empty() {
+    if !s.switched.is_empty() {
         out.warnings.push(format!(
             "case `{}`: {} switch rate below a frequency; a time-domain run uses the rate above the switch (model the low-velocity slope with a damping_curve)",
-            study.cases[sim.case].name,
-            switched.join(", ")
+            study.cases[s.sim.case].name,
+            s.switched.join(", ")
         ));
     }
-    out.file("simulation.csv", table(study, &record).to_csv());
+    out.file("simulation.csv", table(study, &s.record).to_csv());
+    for (name, svg) in plots(study, s)? {
+        out.file(name, svg);
+    }
+    out.console = console(study, s);
+    Ok(out)
+}
+
+/// One time-history plot per channel: (file name, SVG).
+fn plots(study: &Study, s: &Simulated) -> Result<Vec<(String, String)>, JobError> {
+    let (sim, record) = (&s.sim, &s.record);
     let force_label = match sim.input {
         TransientInput::Road(_) => "front wheel dynamic contact force",
         _ => "force at the tyre/road interface",
     };
-    let title = format!("{}: {}", study.name, describe(study, &sim));
+    let title = format!("{}: {}", study.name, describe(study, sim));
     let mut plots = vec![(
         "simulation_force.svg".to_string(),
         format!("{force_label}, {}", study.units.force()),
-        record.force.clone(),
+        &record.force,
     )];
     for (probe, values) in study.outputs.iter().zip(&record.outputs) {
         let unit = quantity_unit(study.units, probe);
         plots.push((
             format!("simulation_{}.svg", probe.name),
             format!("{} {}, {unit}", probe.name, probe.quantity.name()),
-            values.clone(),
+            values,
         ));
     }
+    let mut files = Vec::with_capacity(plots.len());
     for (name, y_label, values) in plots {
         let series = [Series {
             label: study.cases[sim.case].name.clone(),
-            points: record.time.iter().copied().zip(values).collect(),
+            points: record
+                .time
+                .iter()
+                .copied()
+                .zip(values.iter().copied())
+                .collect(),
         }];
         let svg = render_line_plot(&LinePlot {
             title: &title,
@@ -154,8 +198,14 @@ pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobE
             series: &series,
             markers: &[],
         })?;
-        out.file(name, svg);
+        files.push((name, svg));
     }
+    Ok(files)
+}
+
+/// The console's summary: each channel's range and how long each tyre left the road.
+fn console(study: &Study, s: &Simulated) -> String {
+    let (sim, record) = (&s.sim, &s.record);
     let mut console = Table::new(&["channel", "min", "max", "unit"]);
     let mut add = |name: &str, v: &[f64], unit: String| {
         let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
@@ -181,11 +231,11 @@ pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobE
             ));
         }
     }
-    out.console = format!(
+    format!(
         "{}: case `{}`, {}; {} samples at {} Hz (Dormand–Prince 5(4), rtol {:e})\n{}{}",
         study.name,
         study.cases[sim.case].name,
-        describe(study, &sim),
+        describe(study, sim),
         record.time.len(),
         sim.sample_rate_hz,
         sim.relative_tolerance,
@@ -194,8 +244,7 @@ pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobE
             .iter()
             .map(|a| format!("{a}\n"))
             .collect::<String>()
-    );
-    Ok(out)
+    )
 }
 
 fn table(study: &Study, record: &TransientRecord) -> Table {
