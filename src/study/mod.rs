@@ -13,7 +13,11 @@ mod schema_shake;
 mod shake_sections;
 mod simulation;
 mod validate;
+mod validate_bodies;
+mod validate_estimates;
+mod validate_network;
 mod validate_shake;
+mod validator;
 
 #[cfg(test)]
 mod frf_paths_test;

@@ -1,0 +1,118 @@
+//! The validator's state and its checks of single values: located errors, positive and
+//! finite numbers, identifiers, unique and resolved names. The `validate*` files build the
+//! study's parts on it; it knows only the parsed file ([`super::schema`]) and the errors
+//! ([`super::error`]).
+
+use std::collections::HashSet;
+use std::ops::Range;
+
+use toml::Spanned;
+
+use super::error::{Locator, StudyError};
+use super::schema::StudyFile;
+use crate::model::Network;
+
+pub(super) type Result<T> = std::result::Result<T, StudyError>;
+
+/// The parsed file and where it came from, for located errors.
+pub(super) struct Validator<'a> {
+    pub(super) loc: &'a Locator<'a>,
+    pub(super) file: StudyFile,
+}
+
+/// The byte span of a spanned value.
+pub(super) fn span<T>(s: &Spanned<T>) -> Range<usize> {
+    s.span()
+}
+
+impl Validator<'_> {
+    pub(super) fn err<T>(&self, at: Range<usize>, key: &str, msg: impl Into<String>) -> Result<T> {
+        Err(self.loc.invalid(at, key, msg))
+    }
+
+    pub(super) fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
+        let x = *v.get_ref();
+        if !x.is_finite() || x <= 0.0 {
+            return self.err(
+                span(v),
+                key,
+                format!("expected a positive finite {what}, found {x}"),
+            );
+        }
+        Ok(x)
+    }
+
+    pub(super) fn non_negative(
+        &self,
+        v: f64,
+        at: Range<usize>,
+        key: &str,
+        what: &str,
+    ) -> Result<f64> {
+        if !v.is_finite() || v < 0.0 {
+            return self.err(at, key, format!("expected a finite {what} ≥ 0, found {v}"));
+        }
+        Ok(v)
+    }
+
+    pub(super) fn damping_unit(&self) -> String {
+        format!("damping rate in {}", self.file.study.units.damping())
+    }
+
+    pub(super) fn finite(&self, v: &Spanned<f64>, key: &str) -> Result<f64> {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            return self.err(span(v), key, format!("expected a finite number, found {x}"));
+        }
+        Ok(x)
+    }
+
+    pub(super) fn identifier(&self, name: &Spanned<String>, key: &str) -> Result<String> {
+        let s = name.get_ref();
+        let ok = !s.is_empty()
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        if !ok {
+            return self.err(
+                span(name),
+                key,
+                format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
+            );
+        }
+        Ok(s.clone())
+    }
+
+    pub(super) fn unique(
+        &self,
+        seen: &mut HashSet<String>,
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<()> {
+        if !seen.insert(name.get_ref().clone()) {
+            return self.err(
+                span(name),
+                key,
+                format!("`{}` is defined twice", name.get_ref()),
+            );
+        }
+        Ok(())
+    }
+
+    pub(super) fn body_ref(
+        &self,
+        net: &Network,
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize> {
+        self.loc.body(net, name, key)
+    }
+
+    pub(super) fn connector_ref(
+        &self,
+        net: &Network,
+        name: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize> {
+        self.loc.connector(net, name, key)
+    }
+}
