@@ -5,7 +5,7 @@
 
 use crate::analysis::frf::FrfEngine;
 use crate::model::response_unit;
-use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
+use crate::report::svg::{render_line_plot, LinePlot, Series};
 use crate::report::Artifacts;
 use crate::study::Study;
 
@@ -80,15 +80,12 @@ pub fn add_overlays(
             probe.name,
             response_unit(study.units, probe)
         );
-        let svg = render_line_plot(&LinePlot {
-            title: &title,
-            x_label: "frequency, Hz",
-            y_label: &y_label,
-            x_scale: Scale::Log,
-            y_scale: Scale::Log,
-            series: &series,
-            markers: &[],
-        })?;
+        let svg = render_line_plot(&LinePlot::frequency_response(
+            &title,
+            &y_label,
+            &series,
+            &[],
+        ))?;
         out.file(format!("compare_{}.svg", probe.name), svg);
     }
     Ok(())

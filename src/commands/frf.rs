@@ -7,7 +7,7 @@ use crate::analysis::frf::FrfEngine;
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
 pub use crate::model::response_unit;
-use crate::report::svg::{render_line_plot, LinePlot, Marker, Scale, Series};
+use crate::report::svg::{render_line_plot, LinePlot, Marker, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::{FrequencyGrid, Study};
@@ -73,15 +73,7 @@ fn plotting_grid(frequencies: &[f64]) -> Vec<f64> {
 pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
     let frequencies = grid.unwrap_or(&study.grid).frequencies();
     let results = responses(study, &frequencies)?;
-    let mut table = Table::new(&[
-        "case",
-        "output",
-        "frequency_hz",
-        "magnitude",
-        "phase_deg",
-        "unit",
-    ]);
-    let mut peaks = Table::new(&[
+    let columns = [
         "case",
         "output",
         "frequency_hz",
@@ -89,7 +81,10 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
         "phase_deg",
         "unit",
         "note",
-    ]);
+    ];
+    // peaks.csv is frf.csv's columns and a note.
+    let mut table = Table::new(&columns[..6]);
+    let mut peaks = Table::new(&columns);
     let mut console = Table::new(&["case", "output", "peak Hz", "|H|", "unit", "note"]);
     let units: Vec<String> = study
         .outputs
@@ -186,15 +181,9 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
             probe.quantity.name()
         );
         let y_label = format!("|{}| per unit force, {}", probe.name, units[o]);
-        let svg = render_line_plot(&LinePlot {
-            title: &title,
-            x_label: "frequency, Hz",
-            y_label: &y_label,
-            x_scale: Scale::Log,
-            y_scale: Scale::Log,
-            series: &series,
-            markers: &markers,
-        })?;
+        let svg = render_line_plot(&LinePlot::frequency_response(
+            &title, &y_label, &series, &markers,
+        ))?;
         out.file(format!("frf_{}.svg", probe.name), svg);
     }
     super::compare::add_overlays(study, &plot_f, &mut out)?;

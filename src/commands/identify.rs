@@ -16,7 +16,7 @@ use crate::analysis::identify::{
     half_power_peaks, identify as estimate, Channels, Estimate, Estimator, IdentifiedPeak, Settings,
 };
 use crate::record::read_columns;
-use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
+use crate::report::svg::{render_line_plot, LinePlot, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::{Study, StudyError};
@@ -325,15 +325,12 @@ fn response_plot(id: &Identified, o: usize, tau: Option<f64>) -> Result<String, 
         Some(tau) => format!("{label}: identified transfer mobility (exponential window τ = {tau} s adds 1/(τω) to each damping ratio)"),
         None => format!("{label}: identified transfer mobility"),
     };
-    Ok(render_line_plot(&LinePlot {
-        title: &title,
-        x_label: "frequency, Hz",
-        y_label: &format!("|{label}| per unit force"),
-        x_scale: Scale::Log,
-        y_scale: Scale::Log,
-        series: &series,
-        markers: &[],
-    })?)
+    Ok(render_line_plot(&LinePlot::frequency_response(
+        &title,
+        &format!("|{label}| per unit force"),
+        &series,
+        &[],
+    ))?)
 }
 
 /// The files and console text of an identification run with settings `s`.

@@ -2,9 +2,10 @@
 //! after the study's derived quantities are added to the known ones.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use crate::report::table::{num, sig, Table};
-use crate::study::{Study, StudyError};
+use crate::study::{Seed, Study, StudyError};
 
 use super::JobError;
 
@@ -65,17 +66,28 @@ pub fn rows(
     values: &BTreeMap<String, f64>,
     strict: bool,
 ) -> Result<Vec<ReproductionRow>, JobError> {
+    seed_rows(&study.path, &study.seeds, values, strict, "study")
+}
+
+/// [`rows`] for the seeds of any file (`what` names it in messages: study, plan).
+pub fn seed_rows(
+    path: &Path,
+    seeds: &[Seed],
+    values: &BTreeMap<String, f64>,
+    strict: bool,
+    what: &str,
+) -> Result<Vec<ReproductionRow>, JobError> {
     let mut rows = Vec::new();
-    for s in &study.seeds {
+    for s in seeds {
         let Some(&computed) = values.get(&s.quantity) else {
             if strict {
                 return Err(StudyError::Invalid {
-                    path: study.path.clone(),
+                    path: path.to_path_buf(),
                     line: s.location.0,
                     column: s.location.1,
                     key: "seeds.quantity".into(),
                     message: format!(
-                        "unknown quantity `{}`; this study computes {}",
+                        "unknown quantity `{}`; this {what} computes {}",
                         s.quantity,
                         known(values)
                     ),
@@ -96,16 +108,19 @@ pub fn rows(
     Ok(rows)
 }
 
+/// reproduction.csv's columns (DESIGN.md's output contract; `source` follows).
+const COLUMNS: [&str; 6] = [
+    "quantity",
+    "seed",
+    "computed",
+    "relative_difference",
+    "note",
+    "source",
+];
+
 /// reproduction.csv.
 pub fn csv_table(rows: &[ReproductionRow]) -> Table {
-    let mut csv = Table::new(&[
-        "quantity",
-        "seed",
-        "computed",
-        "relative_difference",
-        "note",
-        "source",
-    ]);
+    let mut csv = Table::new(&COLUMNS);
     for r in rows {
         csv.push(vec![
             r.quantity.clone(),

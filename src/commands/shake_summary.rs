@@ -363,22 +363,13 @@ fn reduction_section(
             Some(x) => reduction_cells(x),
             None => (String::new(), String::new(), "–".into()),
         };
-        csv.push(vec![
+        let thesis = [
             row.mode.clone(),
             row.theoretical.clone(),
             row.experimental.clone(),
-            other.0,
-            other.1,
-            own.0,
-            own.1,
-        ]);
-        t.push(vec![
-            row.mode.clone(),
-            row.theoretical.clone(),
-            row.experimental.clone(),
-            other.2,
-            own.2,
-        ]);
+        ];
+        csv.push([&thesis[..], &[other.0, other.1, own.0, own.1]].concat());
+        t.push([&thesis[..], &[other.2, own.2]].concat());
     }
     out.file("mobility_reduction.csv", csv.to_csv());
     md.heading(&format!(

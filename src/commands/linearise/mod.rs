@@ -7,6 +7,7 @@
 mod options;
 mod plan;
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::analysis::linearise::{
@@ -18,6 +19,7 @@ use crate::report::Artifacts;
 use crate::study::StudyError;
 use crate::units::UnitSystem;
 
+use super::reproduction::{console_table, csv_table, seed_rows};
 use super::JobError;
 use crate::record::{read_columns, RecordError};
 
@@ -401,54 +403,17 @@ pub fn linearise_plan(plan: &Plan) -> Result<Artifacts, JobError> {
         rows.extend(q.into_iter().map(|q| (format!("{}.{}", d.name, q.name), q)));
     }
     let (csv, text) = quantity_table(&rows);
-    let mut repro = Table::new(&[
-        "quantity",
-        "seed",
-        "computed",
-        "relative_difference",
-        "note",
-        "source",
-    ]);
-    let mut repro_text = Table::new(&["quantity", "thesis", "computed", "difference"]);
-    for s in &plan.seeds {
-        let Some((_, q)) = rows.iter().find(|(n, _)| *n == s.quantity) else {
-            let known: Vec<&str> = rows.iter().map(|(n, _)| n.as_str()).collect();
-            return Err(StudyError::Invalid {
-                path: plan.path.clone(),
-                line: s.location.0,
-                column: s.location.1,
-                key: "seeds.quantity".into(),
-                message: format!(
-                    "unknown quantity `{}`; this plan computes {}",
-                    s.quantity,
-                    known.join(", ")
-                ),
-            }
-            .into());
-        };
-        let rel = (q.value - s.value) / s.value;
-        repro.push(vec![
-            s.quantity.clone(),
-            num(s.value),
-            num(q.value),
-            num(rel),
-            s.note.clone(),
-            s.source.clone(),
-        ]);
-        repro_text.push(vec![
-            s.quantity.clone(),
-            num(s.value),
-            sig(q.value, 4),
-            format!("{:+.1}%", rel * 100.0),
-        ]);
-    }
+    let values: BTreeMap<String, f64> = rows.iter().map(|(n, q)| (n.clone(), q.value)).collect();
+    let repro = seed_rows(&plan.path, &plan.seeds, &values, true, "plan")?;
     let mut out = Artifacts::default();
     out.file("linearised.csv", csv.to_csv());
     out.console = format!("{}\n{}", plan.name, text.to_text());
     if !plan.seeds.is_empty() {
-        out.file("reproduction.csv", repro.to_csv());
-        out.console
-            .push_str(&format!("\nreproduction\n{}", repro_text.to_text()));
+        out.file("reproduction.csv", csv_table(&repro).to_csv());
+        out.console.push_str(&format!(
+            "\nreproduction\n{}",
+            console_table(&repro).to_text()
+        ));
     }
     Ok(out)
 }

@@ -106,6 +106,26 @@ fn caption_size(title: &str) -> u32 {
     (760.0 / (0.55 * chars)).clamp(11.0, 22.0) as u32
 }
 
+impl<'a> LinePlot<'a> {
+    /// A frequency response: `y_label` against frequency in Hz, both axes logarithmic.
+    pub fn frequency_response(
+        title: &'a str,
+        y_label: &'a str,
+        series: &'a [Series],
+        markers: &'a [Marker],
+    ) -> LinePlot<'a> {
+        LinePlot {
+            title,
+            x_label: "frequency, Hz",
+            y_label,
+            x_scale: Scale::Log,
+            y_scale: Scale::Log,
+            series,
+            markers,
+        }
+    }
+}
+
 /// Errors from rendering a plot.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
@@ -340,15 +360,10 @@ mod tests {
         series: &'a [Series],
         markers: &'a [Marker],
     ) -> LinePlot<'a> {
-        LinePlot {
-            title,
-            x_label: "Frequency (Hz)",
-            y_label: "Mobility (m/N s)",
-            x_scale: scales.0,
-            y_scale: scales.1,
-            series,
-            markers,
-        }
+        let mut p = LinePlot::frequency_response(title, "Mobility (m/N s)", series, markers);
+        p.x_label = "Frequency (Hz)";
+        (p.x_scale, p.y_scale) = scales;
+        p
     }
 
     fn decade_curve(label: &str, gain: f64) -> Series {
