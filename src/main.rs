@@ -1,6 +1,10 @@
 //! `optimise`: the command line. Parses arguments, loads the study, runs one job, writes its
 //! files, maps errors to exit codes (0 ok, 1 I/O, 2 bad input, 3 goal not reached).
 
+// The doc comments below are clap's help text, written for a terminal: `[default: …]`,
+// `<stem>` and `[simulation]` are meant literally, not as links or HTML.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

@@ -2,6 +2,10 @@
 //! curves and road profiles. A header row names the columns; every value must be a finite
 //! number. Errors name the file, the row (the file's line number, header = 1) and column
 //! (1-based) and the column's name — bad data is normal input (exit 2).
+//!
+//! Layer: the ground (the one CSV reader; nothing from the crate below it). [`crate::study`]
+//! reads the files a study names with it, [`crate::commands`] the records, damper curves and
+//! comfort inputs a user names on the command line.
 
 use std::path::{Path, PathBuf};
 

@@ -4,6 +4,8 @@
 //! inside the numerics: a study is computed in the units it is written in and every output is
 //! labelled in those units. The thesis works in lbf, in, s with mass in lbf·s²/in (Table 3.1);
 //! `si` is N, m, kg, s.
+//!
+//! Layer: the ground; it imports nothing from the crate.
 
 use serde::Deserialize;
 

@@ -311,6 +311,41 @@ impl FrfEngine {
     }
 
     /// All outputs at all `frequencies`: `result[point][output]`. See [`Self::sweep_into`].
+    ///
+    /// The displacement of a damped mass on a spring, per unit force: 1/k at 0 Hz.
+    ///
+    /// ```
+    /// use shake::analysis::frf::FrfEngine;
+    /// use shake::model::{
+    ///     Attachment, Body, BodyKind, Connector, DampingCase, Model, Network, Probe, ProbeTarget,
+    ///     Quantity, RateSchedule,
+    /// };
+    ///
+    /// let mass = Attachment::Body { body: 0, x: 0.0 };
+    /// let network = Network {
+    ///     bodies: vec![Body { name: "m".into(), kind: BodyKind::Point { mass: 1.0 } }],
+    ///     connectors: vec![Connector {
+    ///         name: "mount".into(),
+    ///         a: mass,
+    ///         b: Attachment::Ground,
+    ///         stiffness: 400.0,
+    ///         damping: RateSchedule::constant(2.0),
+    ///         loss_factor: 0.0,
+    ///     }],
+    /// };
+    /// let model = Model::assemble(&network);
+    /// let load = model.unit_load_vector(&network, mass);
+    /// let case = DampingCase::from_network("own", &network);
+    /// let outputs = [Probe {
+    ///     name: "x".into(),
+    ///     target: ProbeTarget::Point(mass),
+    ///     quantity: Quantity::Displacement,
+    /// }];
+    /// let engine = FrfEngine::new(&model, &network, &case, &load, &outputs);
+    /// let h = engine.sweep(&[0.0, 1.0, 10.0]).expect("not singular");
+    /// assert!((h[0][0].norm() - 1.0 / 400.0).abs() < 1e-15);
+    /// assert!(h[2][0].norm() < h[0][0].norm()); // above resonance (3.2 Hz) it falls
+    /// ```
     pub fn sweep(&self, frequencies: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
         let no = self.probes.len();
         let mut flat = vec![Complex::new(0.0, 0.0); frequencies.len() * no];

@@ -2,6 +2,10 @@
 //! thesis's decoupled estimates; time-domain runs (transient, integrate, road) and the
 //! identification of transfer mobilities from records (spectra, identify); equivalent linear damper
 //! rates and ride-comfort criteria.
+//!
+//! Layer: above [`crate::model`] (which it reads, never changes) and [`crate::linalg`],
+//! below [`crate::optimise`]. It knows no study files: whatever a study adds (its cases, its
+//! runs) is assembled by [`crate::study`] or [`crate::commands`] and handed down.
 
 pub mod comfort;
 pub mod decoupled;

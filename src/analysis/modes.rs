@@ -69,6 +69,28 @@ fn argmax(v: &[f64]) -> usize {
 }
 
 /// Undamped modes, ascending. `None` if M is not positive definite.
+///
+/// One mass on a spring to ground, k/m = (2π)²: one mode at 1 Hz.
+///
+/// ```
+/// use shake::analysis::modes::undamped_modes;
+/// use shake::model::{Attachment, Body, BodyKind, Connector, Model, Network, RateSchedule};
+///
+/// let network = Network {
+///     bodies: vec![Body { name: "mass".into(), kind: BodyKind::Point { mass: 2.0 } }],
+///     connectors: vec![Connector {
+///         name: "spring".into(),
+///         a: Attachment::Body { body: 0, x: 0.0 },
+///         b: Attachment::Ground,
+///         stiffness: 2.0 * (2.0 * std::f64::consts::PI).powi(2),
+///         damping: RateSchedule::constant(0.0),
+///         loss_factor: 0.0,
+///     }],
+/// };
+/// let modes = undamped_modes(&Model::assemble(&network)).expect("M is positive definite");
+/// assert_eq!(modes.len(), 1);
+/// assert!((modes[0].frequency_hz - 1.0).abs() < 1e-12);
+/// ```
 pub fn undamped_modes(model: &Model) -> Option<Vec<UndampedMode>> {
     let eig = generalised_symmetric_eigen(&model.stiffness, &model.mass)?;
     Some(

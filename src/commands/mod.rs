@@ -1,6 +1,12 @@
 //! The CLI's jobs as library functions: each takes a validated study, runs the analyses and
-//! returns its files in memory ([`Artifacts`]). `main.rs` only parses arguments, calls one
+//! returns its files in memory ([`Artifacts`](crate::report::Artifacts)). `main.rs` only parses arguments, calls one
 //! of these, writes the artifacts and maps errors to exit codes.
+//!
+//! Layer: the top of the library, above [`crate::study`]; `main.rs` is the only caller. Each
+//! job is run → typed result → render: the run calls [`crate::analysis`] or
+//! [`crate::optimise`] on the study's inputs, the renderer builds [`crate::report`] tables and
+//! plots from the result and never calls back into a solver. Errors are one [`JobError`], a
+//! variant per cause, each with its exit code.
 
 mod comfort;
 mod compare;

@@ -3,6 +3,9 @@
 //! A [`Network`] is what a study describes (bodies, connectors, damping cases); a [`Model`]
 //! is its assembled matrix form with named DOFs. Analyses take a `Model`; the optimiser
 //! changes a `Network` and re-assembles.
+//!
+//! Layer: above the ground ([`crate::units`], [`crate::linalg`]); everything else builds on
+//! it, and it imports none of them.
 
 pub mod assembly;
 pub mod check;

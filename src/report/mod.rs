@@ -1,6 +1,9 @@
 //! Writing results: CSV tables, SVG plots and markdown. Every command builds all of its files
 //! in memory first ([`Artifacts`]) and writes them only once nothing can fail any more, so bad
 //! input never leaves half a report behind.
+//!
+//! Layer: ground primitives (tables, plots, markdown, the artifact writer); it imports nothing
+//! from the crate. [`crate::commands`] renders its typed results with them.
 
 pub mod carpet;
 pub mod markdown;

@@ -4,6 +4,65 @@
 //! every key is checked (unknown keys, types, ranges, names that must refer to something)
 //! before anything is computed or written, and each error names the file, line:column, key
 //! and what was expected.
+//!
+//! This is the only layer that knows TOML. It builds the inputs of the layers below — the
+//! [`crate::model`] network, cases, load and outputs, the [`crate::analysis`] estimates, the
+//! [`crate::optimise`] problem — and [`crate::commands`] above it runs the jobs on a
+//! [`Study`]. Parsing is `schema` (serde), checking the `validate*` files on one
+//! `validator`; errors are [`StudyError`], located by `error`'s `Locator`.
+//!
+//! ```
+//! use std::path::Path;
+//! use shake::study::Study;
+//!
+//! let src = r#"
+//! [study]
+//! name = "Quarter car"
+//! units = "imperial"
+//!
+//! [[bodies]]
+//! name = "sprung"
+//! kind = "point"
+//! mass = 1.33
+//!
+//! [[bodies]]
+//! name = "unsprung"
+//! kind = "point"
+//! mass = 0.133
+//!
+//! [[connectors]]
+//! name = "suspension"
+//! from = "sprung"
+//! to = "unsprung"
+//! stiffness = 100
+//! damping = 10
+//!
+//! [[connectors]]
+//! name = "tyre"
+//! from = "unsprung"
+//! to = "ground"
+//! stiffness = 1000
+//!
+//! [excitation]
+//! force = 500
+//! body = "unsprung"
+//!
+//! [[outputs]]
+//! name = "body_acceleration"
+//! body = "sprung"
+//! "#;
+//! let study = Study::from_str(Path::new("inline.toml"), src)?;
+//! assert_eq!(study.network.connectors.len(), 2);
+//! assert_eq!(study.cases.len(), 1); // the network's own rates
+//! assert_eq!(study.outputs[0].name, "body_acceleration");
+//!
+//! // A wrong name is located: file, line:column, key, what was expected.
+//! let bad = src.replace("to = \"ground\"", "to = \"road\"");
+//! let err = Study::from_str(Path::new("inline.toml"), &bad).unwrap_err().to_string();
+//! assert!(err.starts_with("inline.toml:"), "{err}");
+//! assert!(err.contains("road"), "{err}");
+//! # Ok::<(), shake::study::StudyError>(())
+//! ```
 
 mod error;
 pub mod grid;
@@ -154,7 +213,7 @@ impl Study {
     }
 
     /// Index of a case named on the command line (`--case`), or the message that lists the
-    /// cases ([`Locator::case`] does the same for names in the file).
+    /// cases (`Locator::case` does the same for names in the file).
     pub fn case_named(&self, name: &str) -> Result<usize, String> {
         self.case_index(name).ok_or_else(|| {
             format!(

@@ -45,7 +45,7 @@ impl fmt::Display for RulesUsed {
 /// that are not exact in binary.
 const EQUAL_SPACING: f64 = 1e-9;
 
-/// Area under (x, y) from x[0] to x[last] (x strictly increasing, at least two points), and
+/// Area under (x, y) from `x[0]` to `x[last]` (x strictly increasing, at least two points), and
 /// the rules used.
 pub fn area_under(x: &[f64], y: &[f64]) -> (f64, RulesUsed) {
     let n = x.len() - 1;

@@ -92,7 +92,7 @@ pub fn thesis_area_rate(curve: &DamperCurve, k: f64) -> Result<AreaRate, Outside
 /// E = (2V/ω)∫₀^{π/2} [F_E + F_C](V cos θ) cos θ dθ. A linear damper c dissipates πcV²/ω, so
 ///
 /// c_eq = (2/(πV)) ∫₀^{π/2} [F_E + F_C](V cos θ) cos θ dθ
-///      = (2/(πV²)) ∫₀^V [F_E + F_C](u) u/√(V² − u²) du,
+///      = (2/(πV²)) ∫₀^V \[F_E + F_C\](u) u/√(V² − u²) du,
 ///
 /// independent of ω. With F_E + F_C = a + b·u linear on each table interval the integral is
 /// closed-form: ∫u/√(V²−u²) du = −√(V²−u²) and ∫u²/√(V²−u²) du = (V²/2)·asin(u/V) −
