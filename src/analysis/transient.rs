@@ -93,22 +93,29 @@ pub fn road_fade_in(duration: f64) -> f64 {
     (duration / 4.0).min(1.0)
 }
 
-/// Integrate `sim` for the network under `case`, sampling `outputs`.
-pub fn simulate(
+/// The equations of motion of one run in first-order form, y = (x, ẋ):
+/// M ẍ = −Σ b_j f_j + weights + P(t)·l.
+struct Dynamics<'a> {
+    n: usize,
+    sim: &'a Simulation,
+    elements: Vec<Element>,
+    weights: DVector<f64>,
+    inv_mass: Vec<f64>,
+    /// The unit load vector's non-zero entries.
+    load_vector: Vec<(usize, f64)>,
+    surface: Option<Surface>,
+    /// Time over which the road fades in.
+    fade: f64,
+}
+
+/// Every connector as the right-hand side sees it, at the static equilibrium `x_static`.
+fn elements(
     model: &Model,
     network: &Network,
     case: &DampingCase,
-    load: &Load,
-    outputs: &[Probe],
     sim: &Simulation,
-    units: UnitSystem,
-) -> Result<TransientRecord, TransientError> {
-    let n = model.size();
-    let inv_mass: Vec<f64> = (0..n).map(|i| 1.0 / model.mass[(i, i)]).collect();
-    let weights = weights(model, network, units);
-    let x_static = DMatrix::lu(model.stiffness.clone())
-        .solve(&weights)
-        .ok_or_else(|| TransientError::Unsupported("the stiffness matrix is singular".into()))?;
+    x_static: &DVector<f64>,
+) -> Result<Vec<Element>, TransientError> {
     let speed = match &sim.input {
         TransientInput::Road(r) => r.speed,
         _ => 0.0,
@@ -122,7 +129,7 @@ pub fn simulate(
             )));
         }
         let bj = &model.incidence[j];
-        let d_s = bj.dot(&x_static);
+        let d_s = bj.dot(x_static);
         let law = sim.laws.iter().position(|l| l.connector == j);
         let mut viscous = case.rates[j].rate;
         if let Some(l) = law.map(|i| &sim.laws[i]) {
@@ -147,12 +154,7 @@ pub fn simulate(
             _ => None,
         };
         elements.push(Element {
-            b: bj
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| **v != 0.0)
-                .map(|(i, v)| (i, *v))
-                .collect(),
+            b: non_zero(bj),
             stiffness: c.stiffness,
             viscous,
             static_deflection: d_s,
@@ -160,14 +162,21 @@ pub fn simulate(
             road,
         });
     }
-    let load_vector: Vec<(usize, f64)> = model
-        .unit_load_vector(network, load.at)
-        .iter()
+    Ok(elements)
+}
+
+/// The non-zero entries of `v` with their indices.
+fn non_zero(v: &DVector<f64>) -> Vec<(usize, f64)> {
+    v.iter()
         .enumerate()
         .filter(|(_, v)| **v != 0.0)
         .map(|(i, v)| (i, *v))
-        .collect();
-    let surface = match &sim.input {
+        .collect()
+}
+
+/// The road surface of a road input, in the study's length units.
+fn surface(sim: &Simulation, units: UnitSystem) -> Option<Surface> {
+    match &sim.input {
         TransientInput::Road(r) => Some(match &r.surface {
             RoadSurface::Iso8608 { class, seed } => Surface::Random {
                 road: RandomRoad::iso8608(*class, *seed),
@@ -176,13 +185,44 @@ pub fn simulate(
             RoadSurface::Profile(p) => Surface::Profile(p.clone()),
         }),
         _ => None,
-    };
-    let fade = road_fade_in(sim.duration);
-    // Road height and rate under a wheel `lag` behind the front one at time t, faded in.
-    let road_at = |t: f64, lag: f64| -> (f64, f64) {
-        let (Some(s), TransientInput::Road(r)) = (&surface, &sim.input) else {
+    }
+}
+
+impl<'a> Dynamics<'a> {
+    fn new(
+        model: &Model,
+        network: &Network,
+        case: &DampingCase,
+        load: &Load,
+        sim: &'a Simulation,
+        units: UnitSystem,
+    ) -> Result<Self, TransientError> {
+        let n = model.size();
+        let inv_mass: Vec<f64> = (0..n).map(|i| 1.0 / model.mass[(i, i)]).collect();
+        let weights = weights(model, network, units);
+        let x_static = DMatrix::lu(model.stiffness.clone())
+            .solve(&weights)
+            .ok_or_else(|| {
+                TransientError::Unsupported("the stiffness matrix is singular".into())
+            })?;
+        Ok(Dynamics {
+            n,
+            sim,
+            elements: elements(model, network, case, sim, &x_static)?,
+            weights,
+            inv_mass,
+            load_vector: non_zero(&model.unit_load_vector(network, load.at)),
+            surface: surface(sim, units),
+            fade: road_fade_in(sim.duration),
+        })
+    }
+
+    /// Road height and rate under a wheel `lag` behind the front one at time t, faded in.
+    fn road_at(&self, t: f64, lag: f64) -> (f64, f64) {
+        let (Some(s), TransientInput::Road(r)) = (&self.surface, &self.sim.input) else {
             return (0.0, 0.0);
         };
+        let fade = self.fade;
         let (h, slope) = s.at(r.speed * t - lag);
         let (w, dw) = if t >= fade {
             (1.0, 0.0)
@@ -191,17 +231,21 @@ pub fn simulate(
             (0.5 * (1.0 - (p * t).cos()), 0.5 * p * (p * t).sin())
         };
         (w * h, dw * h + w * r.speed * slope)
-    };
-    let applied = |t: f64| -> f64 {
-        match &sim.input {
+    }
+
+    /// The applied force P(t).
+    fn applied(&self, t: f64) -> f64 {
+        match &self.sim.input {
             TransientInput::Drop(s) => s.at(t),
             TransientInput::Force(h) => h.at(t).0,
             TransientInput::Road(_) => 0.0,
         }
-    };
-    // Total force of every connector at (t, x, v), tension positive.
-    let forces = |t: f64, y: &[f64], out: &mut [f64]| {
-        for (e, f) in elements.iter().zip(out.iter_mut()) {
+    }
+
+    /// Total force of every connector at (t, x, v), tension positive.
+    fn forces(&self, t: f64, y: &[f64], out: &mut [f64]) {
+        let n = self.n;
+        for (e, f) in self.elements.iter().zip(out.iter_mut()) {
             let mut d = 0.0;
             let mut dd = 0.0;
             for &(i, b) in &e.b {
@@ -209,12 +253,12 @@ pub fn simulate(
                 dd += b * y[n + i];
             }
             if let Some((lag, sigma)) = e.road {
-                let (zr, vr) = road_at(t, lag);
+                let (zr, vr) = self.road_at(t, lag);
                 d -= sigma * zr;
                 dd -= sigma * vr;
             }
             let mut total = e.stiffness * (e.static_deflection + d) + e.viscous * dd;
-            if let Some(l) = e.law.map(|i| &sim.laws[i]) {
+            if let Some(l) = e.law.map(|i| &self.sim.laws[i]) {
                 if let Some(c) = &l.curve {
                     total += c.force(dd);
                 }
@@ -227,28 +271,42 @@ pub fn simulate(
             }
             *f = total;
         }
-    };
-    let m = elements.len();
-    let mut f_buf = vec![0.0; m];
-    let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| {
-        forces(t, y, &mut f_buf);
+    }
+
+    /// dy/dt at (t, y); `f_buf` holds the connector forces on return.
+    fn rhs(&self, t: f64, y: &[f64], dy: &mut [f64], f_buf: &mut [f64]) {
+        let n = self.n;
+        self.forces(t, y, f_buf);
         dy[..n].copy_from_slice(&y[n..]);
-        let p = applied(t);
+        let p = self.applied(t);
         for i in 0..n {
-            dy[n + i] = weights[i];
+            dy[n + i] = self.weights[i];
         }
-        for &(i, l) in &load_vector {
+        for &(i, l) in &self.load_vector {
             dy[n + i] += p * l;
         }
-        for (e, f) in elements.iter().zip(&f_buf) {
+        for (e, f) in self.elements.iter().zip(f_buf.iter()) {
             for &(i, b) in &e.b {
                 dy[n + i] -= b * f;
             }
         }
         for i in 0..n {
-            dy[n + i] *= inv_mass[i];
+            dy[n + i] *= self.inv_mass[i];
         }
-    };
+    }
+}
+
+/// Integrate `sim` for the network under `case`, sampling `outputs`.
+pub fn simulate(
+    model: &Model,
+    network: &Network,
+    case: &DampingCase,
+    load: &Load,
+    outputs: &[Probe],
+    sim: &Simulation,
+    units: UnitSystem,
+) -> Result<TransientRecord, TransientError> {
+    let dynamics = Dynamics::new(model, network, case, load, sim, units)?;
     let samples = (sim.duration * sim.sample_rate_hz).round() as usize + 1;
     let time: Vec<f64> = (0..samples)
         .map(|i| i as f64 / sim.sample_rate_hz)
@@ -257,15 +315,31 @@ pub fn simulate(
         relative_tolerance: sim.relative_tolerance,
         ..Settings::default()
     };
-    let states = integrate(&vec![0.0; 2 * n], &time, &settings, &mut rhs)?;
+    let mut f_buf = vec![0.0; dynamics.elements.len()];
+    let mut rhs = |t: f64, y: &[f64], dy: &mut [f64]| dynamics.rhs(t, y, dy, &mut f_buf);
+    let states = integrate(&vec![0.0; 2 * dynamics.n], &time, &settings, &mut rhs)?;
     let probes: Vec<(DVector<f64>, u8)> = outputs
         .iter()
         .map(|p| (model.probe_vector(network, p.target), p.quantity.order()))
         .collect();
+    Ok(record(&dynamics, network, &probes, time, &states))
+}
+
+/// The record of a run: the force channel, each output (`probes`: vector and derivative
+/// order) and each lift-off connector's contact force at every sample.
+fn record(
+    d: &Dynamics,
+    network: &Network,
+    probes: &[(DVector<f64>, u8)],
+    time: Vec<f64>,
+    states: &[Vec<f64>],
+) -> TransientRecord {
+    let (n, sim, elements) = (d.n, d.sim, &d.elements);
+    let samples = time.len();
     let mut record = TransientRecord {
         time: time.clone(),
         force: Vec::with_capacity(samples),
-        outputs: vec![Vec::with_capacity(samples); outputs.len()],
+        outputs: vec![Vec::with_capacity(samples); probes.len()],
         contact: sim
             .laws
             .iter()
@@ -279,13 +353,14 @@ pub fn simulate(
         _ => None,
     };
     let mut dy = vec![0.0; 2 * n];
-    let mut f_all = vec![0.0; m];
-    for (&t, y) in time.iter().zip(&states) {
-        rhs(t, y, &mut dy);
-        forces(t, y, &mut f_all);
+    let mut f_buf = vec![0.0; elements.len()];
+    let mut f_all = vec![0.0; elements.len()];
+    for (&t, y) in time.iter().zip(states) {
+        d.rhs(t, y, &mut dy, &mut f_buf);
+        d.forces(t, y, &mut f_all);
         let force = match front {
             Some(j) => -(f_all[j] - elements[j].stiffness * elements[j].static_deflection),
-            None => applied(t),
+            None => d.applied(t),
         };
         record.force.push(force);
         for ((c, order), out) in probes.iter().zip(record.outputs.iter_mut()) {
@@ -300,7 +375,7 @@ pub fn simulate(
             record.contact[k].1.push(-f_all[l.connector]);
         }
     }
-    Ok(record)
+    record
 }
 
 /// The linear damping matrix the run uses for connectors without a law (each schedule's rate
