@@ -176,40 +176,22 @@ impl Context<'_> {
             }
             None => 1e-8,
         };
-        let input = match (&spec.drop, &spec.force_history, &spec.road) {
-            (Some(d), None, None) => {
-                let d = d.get_ref();
-                let start = *d.start.get_ref();
-                if !start.is_finite() || start < 0.0 {
-                    return self.err(
-                        d.start.span(),
-                        "simulation.drop.start",
-                        format!("expected a time ≥ 0 in s, found {start}"),
-                    );
-                }
-                TransientInput::Drop(ModifiedStep {
-                    start,
-                    rise_time: self.positive(
-                        &d.rise_time,
-                        "simulation.drop.rise_time",
-                        "rise time in s",
-                    )?,
-                    level: {
-                        let l = *d.level.get_ref();
-                        if !l.is_finite() || l == 0.0 {
-                            return self.err(
-                                d.level.span(),
-                                "simulation.drop.level",
-                                format!(
-                                    "expected a non-zero finite force in {}, found {l}",
-                                    self.units.force()
-                                ),
-                            );
-                        }
-                        l
-                    },
-                })
-            }
+        let input = self.input(spec)?;
+        let laws = self.laws(spec)?;
+        Ok(Simulation {
+            case,
+            duration,
+            sample_rate_hz,
+            input,
+            laws,
+            relative_tolerance,
+        })
+    }
+
+    /// The one input of `[simulation]`: a drop, a force history or a road.
+    fn input(&self, spec: &SimulationSpec) -> Result<TransientInput> {
+        Ok(match (&spec.drop, &spec.force_history, &spec.road) {
+            (Some(d), None, None) => TransientInput::Drop(self.drop_input(d.get_ref())?),
             (None, Some(f), None) => {
                 let f = f.get_ref();
                 let t = f.time_column.as_deref().unwrap_or("time");
@@ -238,7 +220,45 @@ impl Context<'_> {
                     "give exactly one input: [simulation.drop], [simulation.force_history] or [simulation.road]",
                 );
             }
-        };
+        })
+    }
+
+    /// `[simulation.drop]`: the modified step of §4.1.2.1.
+    fn drop_input(&self, d: &DropSpec) -> Result<ModifiedStep> {
+        let start = *d.start.get_ref();
+        if !start.is_finite() || start < 0.0 {
+            return self.err(
+                d.start.span(),
+                "simulation.drop.start",
+                format!("expected a time ≥ 0 in s, found {start}"),
+            );
+        }
+        Ok(ModifiedStep {
+            start,
+            rise_time: self.positive(
+                &d.rise_time,
+                "simulation.drop.rise_time",
+                "rise time in s",
+            )?,
+            level: {
+                let l = *d.level.get_ref();
+                if !l.is_finite() || l == 0.0 {
+                    return self.err(
+                        d.level.span(),
+                        "simulation.drop.level",
+                        format!(
+                            "expected a non-zero finite force in {}, found {l}",
+                            self.units.force()
+                        ),
+                    );
+                }
+                l
+            },
+        })
+    }
+
+    /// `[[simulation.connectors]]`: the nonlinear laws, one per connector at most.
+    fn laws(&self, spec: &SimulationSpec) -> Result<Vec<ConnectorLaw>> {
         let mut laws = Vec::new();
         let mut seen = HashSet::new();
         for (i, l) in spec.connectors.iter().enumerate() {
@@ -255,54 +275,8 @@ impl Context<'_> {
             if l.lift_off {
                 self.to_ground(&l.name, &format!("{key}.lift_off"))?;
             }
-            let curve = match &l.damping_curve {
-                Some(file) => {
-                    let cols =
-                        read_columns(&self.data_path(file), &["velocity", "bump", "rebound"], 2)?;
-                    cols.ascending(0)?;
-                    let c = DamperCurve::new(
-                        cols.values[0].clone(),
-                        cols.values[1].clone(),
-                        cols.values[2].clone(),
-                    )
-                    .map_err(|m| {
-                        self.loc.invalid(
-                            file.span(),
-                            &format!("{key}.damping_curve"),
-                            format!("{}: {m}", file.get_ref()),
-                        )
-                    })?;
-                    Some(c)
-                }
-                None => None,
-            };
-            let friction = match &l.friction {
-                Some(f) => Some(Friction {
-                    force: self.positive(
-                        f,
-                        &format!("{key}.friction"),
-                        &format!("friction force in {}", self.units.force()),
-                    )?,
-                    velocity: match &l.friction_velocity {
-                        Some(v) => self.positive(
-                            v,
-                            &format!("{key}.friction_velocity"),
-                            "smoothing velocity",
-                        )?,
-                        None => default_friction_velocity(self.units),
-                    },
-                }),
-                None => {
-                    if let Some(v) = &l.friction_velocity {
-                        return self.err(
-                            v.span(),
-                            &format!("{key}.friction_velocity"),
-                            "friction_velocity without friction",
-                        );
-                    }
-                    None
-                }
-            };
+            let curve = self.damping_curve(l, &key)?;
+            let friction = self.friction(l, &key)?;
             let speed_damping = match &l.speed_damping {
                 Some(sd) => Some(self.speed_table(sd, &format!("{key}.speed_damping"))?),
                 None => None,
@@ -322,13 +296,60 @@ impl Context<'_> {
                 speed_damping,
             });
         }
-        Ok(Simulation {
-            case,
-            duration,
-            sample_rate_hz,
-            input,
-            laws,
-            relative_tolerance,
+        Ok(laws)
+    }
+
+    /// A connector's `damping_curve`: a velocity, bump, rebound CSV.
+    fn damping_curve(&self, l: &LawSpec, key: &str) -> Result<Option<DamperCurve>> {
+        Ok(match &l.damping_curve {
+            Some(file) => {
+                let cols =
+                    read_columns(&self.data_path(file), &["velocity", "bump", "rebound"], 2)?;
+                cols.ascending(0)?;
+                let c = DamperCurve::new(
+                    cols.values[0].clone(),
+                    cols.values[1].clone(),
+                    cols.values[2].clone(),
+                )
+                .map_err(|m| {
+                    self.loc.invalid(
+                        file.span(),
+                        &format!("{key}.damping_curve"),
+                        format!("{}: {m}", file.get_ref()),
+                    )
+                })?;
+                Some(c)
+            }
+            None => None,
+        })
+    }
+
+    /// A connector's Coulomb `friction` (and its smoothing velocity).
+    fn friction(&self, l: &LawSpec, key: &str) -> Result<Option<Friction>> {
+        Ok(match &l.friction {
+            Some(f) => Some(Friction {
+                force: self.positive(
+                    f,
+                    &format!("{key}.friction"),
+                    &format!("friction force in {}", self.units.force()),
+                )?,
+                velocity: match &l.friction_velocity {
+                    Some(v) => {
+                        self.positive(v, &format!("{key}.friction_velocity"), "smoothing velocity")?
+                    }
+                    None => default_friction_velocity(self.units),
+                },
+            }),
+            None => {
+                if let Some(v) = &l.friction_velocity {
+                    return self.err(
+                        v.span(),
+                        &format!("{key}.friction_velocity"),
+                        "friction_velocity without friction",
+                    );
+                }
+                None
+            }
         })
     }
 
