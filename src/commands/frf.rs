@@ -69,10 +69,13 @@ fn plotting_grid(frequencies: &[f64]) -> Vec<f64> {
     f
 }
 
-/// Run the job on `grid` (the study's when `None`).
-pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
-    let frequencies = grid.unwrap_or(&study.grid).frequencies();
-    let results = responses(study, &frequencies)?;
+/// frf.csv, peaks.csv and the console's table of refined peaks.
+fn tables(
+    study: &Study,
+    frequencies: &[f64],
+    results: &[CaseResponse],
+    units: &[String],
+) -> (Table, Table, Table) {
     let columns = [
         "case",
         "output",
@@ -86,12 +89,7 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
     let mut table = Table::new(&columns[..6]);
     let mut peaks = Table::new(&columns);
     let mut console = Table::new(&["case", "output", "peak Hz", "|H|", "unit", "note"]);
-    let units: Vec<String> = study
-        .outputs
-        .iter()
-        .map(|p| response_unit(study.units, p))
-        .collect();
-    for r in &results {
+    for r in results {
         for (o, probe) in study.outputs.iter().enumerate() {
             for (i, &f) in frequencies.iter().enumerate() {
                 let h = r.response[i][o];
@@ -130,6 +128,68 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
             }
         }
     }
+    (table, peaks, console)
+}
+
+/// Output `o`'s plot: every case's curve through `plot_f` (`plot_r[case][point][output]`),
+/// each case's largest refined peak marked.
+fn output_plot(
+    study: &Study,
+    o: usize,
+    unit: &str,
+    results: &[CaseResponse],
+    plot_f: &[f64],
+    plot_r: &[Vec<Vec<Complex<f64>>>],
+) -> Result<String, JobError> {
+    let probe = &study.outputs[o];
+    let series: Vec<Series> = results
+        .iter()
+        .zip(plot_r)
+        .map(|(r, resp)| Series {
+            label: r.case.clone(),
+            points: plot_f
+                .iter()
+                .zip(resp)
+                .map(|(&f, h)| (f, h[o].norm()))
+                .collect(),
+        })
+        .collect();
+    // Mark each case's largest refined peak: more would crowd the plot.
+    let markers: Vec<Marker> = results
+        .iter()
+        .filter_map(|r| {
+            r.peaks[o]
+                .iter()
+                .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
+                .map(|p| Marker {
+                    x: p.frequency_hz,
+                    y: p.magnitude,
+                    label: format!("{} {} Hz", r.case, sig(p.frequency_hz, 3)),
+                })
+        })
+        .collect();
+    let title = format!(
+        "{}: {} transfer {}",
+        study.name,
+        probe.name,
+        probe.quantity.name()
+    );
+    let y_label = format!("|{}| per unit force, {unit}", probe.name);
+    Ok(render_line_plot(&LinePlot::frequency_response(
+        &title, &y_label, &series, &markers,
+    ))?)
+}
+
+/// Run the job on `grid` (the study's when `None`).
+pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
+    let frequencies = grid.unwrap_or(&study.grid).frequencies();
+    let results = responses(study, &frequencies)?;
+    let units: Vec<String> = study
+        .outputs
+        .iter()
+        .map(|p| response_unit(study.units, p))
+        .collect();
+    let (table, peaks, console) = tables(study, &frequencies, &results, &units);
     let mut out = Artifacts::default();
     out.file("frf.csv", table.to_csv());
     out.file("peaks.csv", peaks.to_csv());
@@ -148,42 +208,7 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
             .collect::<Result<_, _>>()?
     };
     for (o, probe) in study.outputs.iter().enumerate() {
-        let series: Vec<Series> = results
-            .iter()
-            .zip(&plot_r)
-            .map(|(r, resp)| Series {
-                label: r.case.clone(),
-                points: plot_f
-                    .iter()
-                    .zip(resp)
-                    .map(|(&f, h)| (f, h[o].norm()))
-                    .collect(),
-            })
-            .collect();
-        // Mark each case's largest refined peak: more would crowd the plot.
-        let markers: Vec<Marker> = results
-            .iter()
-            .filter_map(|r| {
-                r.peaks[o]
-                    .iter()
-                    .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
-                    .map(|p| Marker {
-                        x: p.frequency_hz,
-                        y: p.magnitude,
-                        label: format!("{} {} Hz", r.case, sig(p.frequency_hz, 3)),
-                    })
-            })
-            .collect();
-        let title = format!(
-            "{}: {} transfer {}",
-            study.name,
-            probe.name,
-            probe.quantity.name()
-        );
-        let y_label = format!("|{}| per unit force, {}", probe.name, units[o]);
-        let svg = render_line_plot(&LinePlot::frequency_response(
-            &title, &y_label, &series, &markers,
-        ))?;
+        let svg = output_plot(study, o, &units[o], &results, &plot_f, &plot_r)?;
         out.file(format!("frf_{}.svg", probe.name), svg);
     }
     super::compare::add_overlays(study, &plot_f, &mut out)?;

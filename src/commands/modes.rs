@@ -2,6 +2,7 @@
 //! mode_shapes.csv.
 
 use crate::analysis::modes::{damped_modes, undamped_modes, UndampedMode};
+use crate::model::Model;
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::Study;
@@ -97,6 +98,15 @@ pub fn modes(study: &Study) -> Result<Artifacts, JobError> {
             ]);
         }
     }
+    let mut out = Artifacts::default();
+    out.file("modes.csv", table.to_csv());
+    out.file("mode_shapes.csv", shapes(&model, &und).to_csv());
+    out.console = format!("{}: modes\n{}", study.name, console.to_text());
+    Ok(out)
+}
+
+/// mode_shapes.csv: each undamped mode's shape, scaled to its largest entry.
+fn shapes(model: &Model, und: &[UndampedMode]) -> Table {
     let mut shapes = Table::new(&["mode", "undamped_hz", "dof", "shape", "energy_share"]);
     for (k, m) in und.iter().enumerate() {
         // Scale to the largest translational-or-rotational entry so shapes read as ratios.
@@ -114,9 +124,5 @@ pub fn modes(study: &Study) -> Result<Artifacts, JobError> {
             ]);
         }
     }
-    let mut out = Artifacts::default();
-    out.file("modes.csv", table.to_csv());
-    out.file("mode_shapes.csv", shapes.to_csv());
-    out.console = format!("{}: modes\n{}", study.name, console.to_text());
-    Ok(out)
+    shapes
 }

@@ -151,129 +151,51 @@ impl Setup {
     /// Linearise: every quantity, in order.
     pub fn compute(&self, units: UnitSystem) -> Result<Vec<Quantity>, String> {
         self.check()?;
-        let rate_unit = units.damping().to_string();
-        let vel_unit = format!("{}/s", units.length());
-        let area_unit = format!("{}·{}/s", units.force(), units.length());
-        let mut out = Vec::new();
-        let mut push = |name: &'static str, value: f64, unit: &str, note: String| {
-            out.push(Quantity {
-                name,
-                value,
-                unit: unit.to_string(),
-                note,
-            })
-        };
+        let mut q = Sheet::new(units);
         let k = self.limit();
         if let Some(k) = k {
-            push("velocity_limit", k, &vel_unit, "K".into());
+            q.push("velocity_limit", k, Unit::Velocity, "K".into());
         }
         let inst = self.installation;
         let per = format!("× {} per axle", inst.per_axle);
-        let mut printed_path = None;
-        let hydraulic = match &self.hydraulic {
+        let (hydraulic, printed_path) = match &self.hydraulic {
             Hydraulic::Rate(r) => {
-                push(
+                q.push(
                     "hydraulic_rate",
                     *r,
-                    &rate_unit,
+                    Unit::Rate,
                     "a linear damper's rate, per damper, along its axis".into(),
                 );
-                *r
+                (*r, None)
             }
             Hydraulic::Curve(curve) => {
                 let k = k.unwrap_or(curve.max_velocity());
-                let rate = match self.method {
-                    Method::ThesisArea => {
-                        let a = thesis_area_rate(curve, k).map_err(|e| e.to_string())?;
-                        push(
-                            "extension_area",
-                            a.extension_area,
-                            &area_unit,
-                            format!("A_E, 0 to K by {}", a.rules),
-                        );
-                        push(
-                            "compression_area",
-                            a.compression_area,
-                            &area_unit,
-                            format!("A_C, 0 to K by {}", a.rules),
-                        );
-                        push(
-                            "hydraulic_rate",
-                            a.rate,
-                            &rate_unit,
-                            "(A_E + A_C)/K², eq. 3.2.1(6), per damper along its axis".into(),
-                        );
-                        a.rate
-                    }
-                    Method::Harmonic => {
-                        let v = self.amplitude.unwrap_or(k);
-                        push(
-                            "amplitude",
-                            v,
-                            &vel_unit,
-                            "velocity amplitude V of the sinusoidal stroke".into(),
-                        );
-                        let r = harmonic_rate(curve, v).map_err(|e| e.to_string())?;
-                        push(
-                            "hydraulic_rate",
-                            r,
-                            &rate_unit,
-                            "equal energy per cycle at V, per damper along its axis".into(),
-                        );
-                        r
-                    }
-                };
-                if let Some(h) = uniform_spacing(curve.velocity()) {
-                    if curve.velocity().len() >= 3 {
-                        let ae = simpson_as_printed(h, curve.extension());
-                        let ac = simpson_as_printed(h, curve.compression());
-                        let note = format!(
-                            "h/3·(y₀ + y_N + 4Σodd + 2Σeven) over all {} ordinates (0 to {}), as A.2.1 prints it",
-                            curve.velocity().len(),
-                            curve.max_velocity()
-                        );
-                        push(
-                            "extension_area_printed_weights",
-                            ae,
-                            &area_unit,
-                            note.clone(),
-                        );
-                        push("compression_area_printed_weights", ac, &area_unit, note);
-                        let r = (ae + ac) / (k * k);
-                        push(
-                            "rate_printed_weights",
-                            r,
-                            &rate_unit,
-                            "the printed-weight areas over K²".into(),
-                        );
-                        printed_path = Some(r);
-                    }
-                }
-                rate
+                let rate = self.curve_rate(curve, k, &mut q)?;
+                (rate, printed_weights_rate(curve, k, &mut q))
             }
         };
         let vertical = inst.vertical_rate(hydraulic);
         let vertical_thesis = inst.vertical_rate_thesis(hydraulic);
         let angle = inst.angle_deg;
-        push(
+        q.push(
             "hydraulic_vertical",
             vertical,
-            &rate_unit,
+            Unit::Rate,
             format!("c·cos²({angle}°) {per}: the vertical rate of an inclined damper"),
         );
-        push(
+        q.push(
             "hydraulic_vertical_thesis",
             vertical_thesis,
-            &rate_unit,
+            Unit::Rate,
             format!("c·cos({angle}°) {per}: the thesis's convention (A.2.1 2.(i))"),
         );
         let friction = match k {
             Some(k) if self.friction > 0.0 => {
                 let r = inst.per_axle * coulomb_rate(self.friction, k);
-                push(
+                q.push(
                     "friction_rate",
                     r,
-                    &rate_unit,
+                    Unit::Rate,
                     format!("4F/(πK) {per}, eq. 3.2.2(1)"),
                 );
                 r
@@ -283,45 +205,166 @@ impl Setup {
         let rubber = match self.rubber {
             Some(r) => {
                 let v = rubber_rate(r.damping_factor, r.stiffness, r.mass);
-                push(
+                q.push(
                     "rubber_rate",
                     v,
-                    &rate_unit,
+                    Unit::Rate,
                     "δ·2√(k m), A.2.1 1.(ii)".into(),
                 );
                 v
             }
             None => 0.0,
         };
-        push(
+        q.push(
             "equivalent_rate",
             vertical + friction + rubber,
-            &rate_unit,
+            Unit::Rate,
             "hydraulic (cos²) + friction + rubber, eq. 3.2.2(2)".into(),
         );
-        push(
+        q.push(
             "equivalent_rate_thesis",
             vertical_thesis + friction + rubber,
-            &rate_unit,
+            Unit::Rate,
             "hydraulic (thesis's cos) + friction + rubber".into(),
         );
         if let Some(r) = printed_path {
             let v = inst.vertical_rate_thesis(r);
-            push(
+            q.push(
                 "hydraulic_vertical_thesis_printed_weights",
                 v,
-                &rate_unit,
+                Unit::Rate,
                 format!("rate_printed_weights·cos({angle}°) {per}: the thesis's own path"),
             );
-            push(
+            q.push(
                 "equivalent_rate_thesis_printed_weights",
                 v + friction + rubber,
-                &rate_unit,
+                Unit::Rate,
                 "the thesis's own path, eq. 3.2.2(2)".into(),
             );
         }
-        Ok(out)
+        Ok(q.out)
     }
+
+    /// The hydraulic rate of a measured characteristic up to K = `k` by the set method.
+    fn curve_rate(&self, curve: &DamperCurve, k: f64, q: &mut Sheet) -> Result<f64, String> {
+        Ok(match self.method {
+            Method::ThesisArea => {
+                let a = thesis_area_rate(curve, k).map_err(|e| e.to_string())?;
+                q.push(
+                    "extension_area",
+                    a.extension_area,
+                    Unit::Area,
+                    format!("A_E, 0 to K by {}", a.rules),
+                );
+                q.push(
+                    "compression_area",
+                    a.compression_area,
+                    Unit::Area,
+                    format!("A_C, 0 to K by {}", a.rules),
+                );
+                q.push(
+                    "hydraulic_rate",
+                    a.rate,
+                    Unit::Rate,
+                    "(A_E + A_C)/K², eq. 3.2.1(6), per damper along its axis".into(),
+                );
+                a.rate
+            }
+            Method::Harmonic => {
+                let v = self.amplitude.unwrap_or(k);
+                q.push(
+                    "amplitude",
+                    v,
+                    Unit::Velocity,
+                    "velocity amplitude V of the sinusoidal stroke".into(),
+                );
+                let r = harmonic_rate(curve, v).map_err(|e| e.to_string())?;
+                q.push(
+                    "hydraulic_rate",
+                    r,
+                    Unit::Rate,
+                    "equal energy per cycle at V, per damper along its axis".into(),
+                );
+                r
+            }
+        })
+    }
+}
+
+/// The unit a quantity of a linearisation is in.
+#[derive(Clone, Copy)]
+enum Unit {
+    /// A damping rate.
+    Rate,
+    /// A velocity.
+    Velocity,
+    /// Force × velocity (the area under a characteristic).
+    Area,
+}
+
+/// The quantities of one linearisation, in order, with the study's unit names.
+struct Sheet {
+    out: Vec<Quantity>,
+    rate: String,
+    velocity: String,
+    area: String,
+}
+
+impl Sheet {
+    fn new(units: UnitSystem) -> Sheet {
+        Sheet {
+            out: Vec::new(),
+            rate: units.damping().to_string(),
+            velocity: format!("{}/s", units.length()),
+            area: format!("{}·{}/s", units.force(), units.length()),
+        }
+    }
+
+    fn push(&mut self, name: &'static str, value: f64, unit: Unit, note: String) {
+        let unit = match unit {
+            Unit::Rate => &self.rate,
+            Unit::Velocity => &self.velocity,
+            Unit::Area => &self.area,
+        }
+        .clone();
+        self.out.push(Quantity {
+            name,
+            value,
+            unit,
+            note,
+        });
+    }
+}
+
+/// A.2.1's own path, where the velocities are evenly spaced: the areas by the Simpson
+/// weights as printed (over all ordinates, 0 to the last velocity) and their rate over K².
+fn printed_weights_rate(curve: &DamperCurve, k: f64, q: &mut Sheet) -> Option<f64> {
+    let h = uniform_spacing(curve.velocity())?;
+    if curve.velocity().len() < 3 {
+        return None;
+    }
+    let ae = simpson_as_printed(h, curve.extension());
+    let ac = simpson_as_printed(h, curve.compression());
+    let note = format!(
+        "h/3·(y₀ + y_N + 4Σodd + 2Σeven) over all {} ordinates (0 to {}), as A.2.1 prints it",
+        curve.velocity().len(),
+        curve.max_velocity()
+    );
+    q.push(
+        "extension_area_printed_weights",
+        ae,
+        Unit::Area,
+        note.clone(),
+    );
+    q.push("compression_area_printed_weights", ac, Unit::Area, note);
+    let r = (ae + ac) / (k * k);
+    q.push(
+        "rate_printed_weights",
+        r,
+        Unit::Rate,
+        "the printed-weight areas over K²".into(),
+    );
+    Some(r)
 }
 
 /// The spacing of equally spaced velocities, if they are.
