@@ -132,13 +132,12 @@ fn tail_ratio(x: &[f64]) -> f64 {
     x[x.len() - n..].iter().fold(0.0f64, |m, v| m.max(v.abs())) / peak
 }
 
-/// Estimate the transfer mobility of every response channel from `records`.
-pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, IdentifyError> {
+/// One sampling interval for all records, each longer than the mean's samples.
+fn check_records(records: &[Channels], s: &Settings) -> Result<f64, IdentifyError> {
     let Some(first) = records.first() else {
         return Err(IdentifyError("no records".into()));
     };
     let dt = first.dt;
-    let outputs = first.responses.len();
     for r in records {
         if ((r.dt - dt) / dt).abs() > 1e-6 {
             return Err(IdentifyError(format!(
@@ -155,19 +154,11 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
             )));
         }
     }
-    let mut warnings = Vec::new();
-    // Eq. 3.6.1(7): δt ≤ 2.095/ω_max (no fewer than about three intervals per period).
-    let omega_max = 2.0 * PI * s.band.1;
-    if dt > 2.095 / omega_max {
-        warnings.push(format!(
-            "sampling interval {dt} s breaks eq. 3.6.1(7) for {} Hz: δt ≤ 2.095/ω_max = {:.6} s; results above {:.2} Hz are not reliable",
-            s.band.1,
-            2.095 / omega_max,
-            2.095 / dt / (2.0 * PI)
-        ));
-    }
-    let longest = records.iter().map(|r| r.force.len()).max().unwrap_or(0);
-    let len = padded_length(longest, s.pad);
+    Ok(dt)
+}
+
+/// The transform bins (of `len` points at `dt`) inside the band.
+fn band_bins(len: usize, dt: f64, s: &Settings) -> Result<Vec<usize>, IdentifyError> {
     let bins: Vec<usize> = (1..=len / 2)
         .filter(|&k| {
             let f = bin_omega(k, len, dt) / (2.0 * PI);
@@ -180,25 +171,36 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
             s.band.0, s.band.1
         )));
     }
-    let nf = bins.len();
-    let mut g_ff = vec![0.0; nf];
-    let mut g_yy = vec![vec![0.0; nf]; outputs];
-    let mut g_fy = vec![vec![Complex::new(0.0, 0.0); nf]; outputs];
-    let mut stepped = Vec::new();
-    let mut planner = FftPlanner::new();
-    let mut transform = |x: &[f64]| -> Vec<Complex<f64>> {
-        match s.method {
-            Method::Fft => {
-                let spec = fft_spectrum(x, dt, len, &mut planner);
-                bins.iter().map(|&k| spec[k]).collect()
-            }
-            Method::Staircase => bins
-                .iter()
-                .map(|&k| staircase(x, dt, bin_omega(k, len, dt)))
-                .collect(),
+    Ok(bins)
+}
+
+/// Auto- and cross-spectra summed over the records, per bin: G_ff, and G_yy, G_fy per
+/// response.
+struct Spectra {
+    g_ff: Vec<f64>,
+    g_yy: Vec<Vec<f64>>,
+    g_fy: Vec<Vec<Complex<f64>>>,
+}
+
+impl Spectra {
+    fn new(bins: usize, outputs: usize) -> Spectra {
+        Spectra {
+            g_ff: vec![0.0; bins],
+            g_yy: vec![vec![0.0; bins]; outputs],
+            g_fy: vec![vec![Complex::new(0.0, 0.0); bins]; outputs],
         }
-    };
-    for r in records {
+    }
+
+    /// Add record `r` (zeroed, differenced if a step, windowed with the records' common
+    /// interval `dt`, transformed by `transform`); returns whether it was treated as a step.
+    fn add(
+        &mut self,
+        r: &Channels,
+        s: &Settings,
+        dt: f64,
+        transform: &mut impl FnMut(&[f64]) -> Vec<Complex<f64>>,
+        warnings: &mut Vec<String>,
+    ) -> Result<bool, IdentifyError> {
         let mut force = r.force.clone();
         remove_leading_mean(&mut force, s.mean_samples);
         let peak = force.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -221,7 +223,6 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
                 tail_ratio(&force) * 100.0
             ));
         }
-        stepped.push(step);
         let prepare = |x: &mut Vec<f64>| {
             if step {
                 *x = difference(x);
@@ -237,7 +238,7 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
         }
         let f_spec = transform(&force);
         for (k, v) in f_spec.iter().enumerate() {
-            g_ff[k] += v.norm_sqr();
+            self.g_ff[k] += v.norm_sqr();
         }
         for (o, resp) in r.responses.iter().enumerate() {
             let mut y = resp.clone();
@@ -256,29 +257,76 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
                 exponential_window(&mut y, dt, start, tau);
             }
             let y_spec = transform(&y);
-            for k in 0..nf {
-                g_yy[o][k] += y_spec[k].norm_sqr();
-                g_fy[o][k] += f_spec[k].conj() * y_spec[k];
+            for k in 0..self.g_ff.len() {
+                self.g_yy[o][k] += y_spec[k].norm_sqr();
+                self.g_fy[o][k] += f_spec[k].conj() * y_spec[k];
             }
         }
+        Ok(step)
     }
-    let mut h = vec![Vec::with_capacity(nf); outputs];
-    let mut coherence = vec![Vec::with_capacity(nf); outputs];
-    for o in 0..outputs {
-        for k in 0..nf {
-            let value = match s.estimator {
-                Estimator::H1 => g_fy[o][k] / g_ff[k],
-                Estimator::H2 => Complex::new(g_yy[o][k], 0.0) / g_fy[o][k].conj(),
-            };
-            h[o].push(value);
-            let denom = g_ff[k] * g_yy[o][k];
-            coherence[o].push(if denom > 0.0 {
-                g_fy[o][k].norm_sqr() / denom
-            } else {
-                0.0
-            });
+
+    /// H by `estimator` and the coherence γ², per response and bin.
+    fn estimate(&self, estimator: Estimator) -> (Vec<Vec<Complex<f64>>>, Vec<Vec<f64>>) {
+        let (nf, outputs) = (self.g_ff.len(), self.g_yy.len());
+        let (g_ff, g_yy, g_fy) = (&self.g_ff, &self.g_yy, &self.g_fy);
+        let mut h = vec![Vec::with_capacity(nf); outputs];
+        let mut coherence = vec![Vec::with_capacity(nf); outputs];
+        for o in 0..outputs {
+            for k in 0..nf {
+                let value = match estimator {
+                    Estimator::H1 => g_fy[o][k] / g_ff[k],
+                    Estimator::H2 => Complex::new(g_yy[o][k], 0.0) / g_fy[o][k].conj(),
+                };
+                h[o].push(value);
+                let denom = g_ff[k] * g_yy[o][k];
+                coherence[o].push(if denom > 0.0 {
+                    g_fy[o][k].norm_sqr() / denom
+                } else {
+                    0.0
+                });
+            }
         }
+        (h, coherence)
     }
+}
+
+/// Estimate the transfer mobility of every response channel from `records`.
+pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, IdentifyError> {
+    let dt = check_records(records, s)?;
+    let outputs = records[0].responses.len();
+    let mut warnings = Vec::new();
+    // Eq. 3.6.1(7): δt ≤ 2.095/ω_max (no fewer than about three intervals per period).
+    let omega_max = 2.0 * PI * s.band.1;
+    if dt > 2.095 / omega_max {
+        warnings.push(format!(
+            "sampling interval {dt} s breaks eq. 3.6.1(7) for {} Hz: δt ≤ 2.095/ω_max = {:.6} s; results above {:.2} Hz are not reliable",
+            s.band.1,
+            2.095 / omega_max,
+            2.095 / dt / (2.0 * PI)
+        ));
+    }
+    let longest = records.iter().map(|r| r.force.len()).max().unwrap_or(0);
+    let len = padded_length(longest, s.pad);
+    let bins = band_bins(len, dt, s)?;
+    let mut planner = FftPlanner::new();
+    let mut transform = |x: &[f64]| -> Vec<Complex<f64>> {
+        match s.method {
+            Method::Fft => {
+                let spec = fft_spectrum(x, dt, len, &mut planner);
+                bins.iter().map(|&k| spec[k]).collect()
+            }
+            Method::Staircase => bins
+                .iter()
+                .map(|&k| staircase(x, dt, bin_omega(k, len, dt)))
+                .collect(),
+        }
+    };
+    let mut spectra = Spectra::new(bins.len(), outputs);
+    let mut stepped = Vec::new();
+    for r in records {
+        stepped.push(spectra.add(r, s, dt, &mut transform, &mut warnings)?);
+    }
+    let (h, coherence) = spectra.estimate(s.estimator);
     Ok(Estimate {
         frequencies_hz: bins
             .iter()

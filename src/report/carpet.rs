@@ -3,6 +3,7 @@
 //! unit-cube coordinates so linear and log variables share one code path; tick labels show
 //! the physical values.
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::svg::PlotError;
@@ -51,6 +52,54 @@ fn band_colour(level: f64) -> RGBColor {
         mix(stops[i].1, stops[i + 1].1),
         mix(stops[i].2, stops[i + 1].2),
     )
+}
+
+/// Cell `k`'s colour: its band's, greyed when infeasible; grey where the objective is not
+/// finite.
+fn cell_colour(p: &CarpetPlot, k: usize, lo: f64, span: f64) -> RGBColor {
+    let v = p.objective[k];
+    if !v.is_finite() {
+        return RGBColor(190, 190, 190);
+    }
+    let band = (((v - lo) / span) * BANDS as f64)
+        .floor()
+        .min(BANDS as f64 - 1.0);
+    let c = band_colour(band / (BANDS - 1) as f64);
+    if p.feasible[k] {
+        c
+    } else {
+        // Greyed, with the band still readable underneath.
+        let g = |a: u8| (a as f64 * 0.35 + 190.0 * 0.65).round() as u8;
+        RGBColor(g(c.0), g(c.1), g(c.2))
+    }
+}
+
+/// The legend beside the carpet, for objective values from `lo` over `span`.
+fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, lo: f64, span: f64) -> Result<(), String> {
+    // Legend: one swatch per band with its lower edge, and the infeasible grey.
+    let font = ("sans-serif", 12).into_font();
+    for b in 0..BANDS {
+        let y = 60 + (BANDS - 1 - b) as i32 * 40;
+        let c = band_colour(b as f64 / (BANDS - 1) as f64);
+        area.draw(&Rectangle::new([(10, y), (30, y + 30)], c.filled()))
+            .map_err(|e| e.to_string())?;
+        let edge = lo + span * b as f64 / BANDS as f64;
+        area.draw(&Text::new(
+            format!("≥ {}", sig(edge, 3)),
+            (35, y + 10),
+            font.clone(),
+        ))
+        .map_err(|e| e.to_string())?;
+    }
+    let y = 60 + BANDS as i32 * 40;
+    area.draw(&Rectangle::new(
+        [(10, y), (30, y + 30)],
+        RGBColor(190, 190, 190).filled(),
+    ))
+    .map_err(|e| e.to_string())?;
+    area.draw(&Text::new("infeasible (greyed)", (35, y + 10), font))
+        .map_err(|e| e.to_string())?;
+    Ok(())
 }
 
 /// Render to an SVG string.
@@ -106,22 +155,7 @@ pub fn render_carpet(p: &CarpetPlot) -> Result<String, PlotError> {
                 let x1 = (cx + h / 2.0).min(1.0);
                 let y0 = (cy - h / 2.0).max(0.0);
                 let y1 = (cy + h / 2.0).min(1.0);
-                let v = p.objective[k];
-                let colour = if !v.is_finite() {
-                    RGBColor(190, 190, 190)
-                } else {
-                    let band = (((v - lo) / span) * BANDS as f64)
-                        .floor()
-                        .min(BANDS as f64 - 1.0);
-                    let c = band_colour(band / (BANDS - 1) as f64);
-                    if p.feasible[k] {
-                        c
-                    } else {
-                        // Greyed, with the band still readable underneath.
-                        let g = |a: u8| (a as f64 * 0.35 + 190.0 * 0.65).round() as u8;
-                        RGBColor(g(c.0), g(c.1), g(c.2))
-                    }
-                };
+                let colour = cell_colour(p, k, lo, span);
                 chart
                     .draw_series(std::iter::once(Rectangle::new(
                         [(x0, y0), (x1, y1)],
@@ -146,33 +180,7 @@ pub fn render_carpet(p: &CarpetPlot) -> Result<String, PlotError> {
                 )))
                 .map_err(|e| err(e.to_string()))?;
         }
-        // Legend: one swatch per band with its lower edge, and the infeasible grey.
-        let font = ("sans-serif", 12).into_font();
-        for b in 0..BANDS {
-            let y = 60 + (BANDS - 1 - b) as i32 * 40;
-            let c = band_colour(b as f64 / (BANDS - 1) as f64);
-            legend_area
-                .draw(&Rectangle::new([(10, y), (30, y + 30)], c.filled()))
-                .map_err(|e| err(e.to_string()))?;
-            let edge = lo + span * b as f64 / BANDS as f64;
-            legend_area
-                .draw(&Text::new(
-                    format!("≥ {}", sig(edge, 3)),
-                    (35, y + 10),
-                    font.clone(),
-                ))
-                .map_err(|e| err(e.to_string()))?;
-        }
-        let y = 60 + BANDS as i32 * 40;
-        legend_area
-            .draw(&Rectangle::new(
-                [(10, y), (30, y + 30)],
-                RGBColor(190, 190, 190).filled(),
-            ))
-            .map_err(|e| err(e.to_string()))?;
-        legend_area
-            .draw(&Text::new("infeasible (greyed)", (35, y + 10), font))
-            .map_err(|e| err(e.to_string()))?;
+        legend(&legend_area, lo, span).map_err(err)?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
     Ok(svg)

@@ -409,7 +409,18 @@ impl Context<'_> {
                 )
             }
         };
-        let surface = match (&r.iso8608_class, &r.profile_file) {
+        let surface = self.surface(spec)?;
+        Ok(RoadInput {
+            wheels,
+            speed,
+            surface,
+        })
+    }
+
+    /// The road's surface: an ISO 8608 class (and seed) or a profile file.
+    fn surface(&self, spec: &Spanned<RoadSpec>) -> Result<RoadSurface> {
+        let r = spec.get_ref();
+        Ok(match (&r.iso8608_class, &r.profile_file) {
             (Some(c), None) => {
                 let letter = c.get_ref().trim().to_ascii_uppercase();
                 let Some(class) = CLASSES
@@ -457,11 +468,6 @@ impl Context<'_> {
                     "give the surface as `iso8608_class` or `profile_file` (one of them)",
                 )
             }
-        };
-        Ok(RoadInput {
-            wheels,
-            speed,
-            surface,
         })
     }
 

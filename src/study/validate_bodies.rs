@@ -116,27 +116,8 @@ impl Validator<'_> {
     }
 
     /// A `kind = "beam"` body.
-    pub(super) fn beam_body(&self, b: &schema::BodySpec, key: &str) -> Result<BodyKind> {
-        for (k, s) in [
-            ("mass", b.mass.as_ref().map(span)),
-            ("weight", b.weight.as_ref().map(span)),
-            ("inertia", b.inertia.as_ref().map(span)),
-        ] {
-            if let Some(s) = s {
-                return self.err(
-                    s,
-                    &format!("{key}.{k}"),
-                    "a beam's mass and inertia follow from mass_per_length, node_masses and node_inertias",
-                );
-            }
-        }
-        if let Some(m) = b.modes.first() {
-            return self.err(
-                span(&m.frequency_hz),
-                &format!("{key}.modes"),
-                "a beam's modes follow from its elements; use kind = \"modal\" to give modes",
-            );
-        }
+    /// A beam's node stations: at least 2, finite, strictly ascending.
+    fn stations(&self, b: &schema::BodySpec, key: &str) -> Result<Vec<f64>> {
         let Some(st) = &b.stations else {
             return self.err(
                 span(&b.name),
@@ -159,6 +140,31 @@ impl Validator<'_> {
                 "stations must be finite and strictly ascending",
             );
         }
+        Ok(stations)
+    }
+
+    pub(super) fn beam_body(&self, b: &schema::BodySpec, key: &str) -> Result<BodyKind> {
+        for (k, s) in [
+            ("mass", b.mass.as_ref().map(span)),
+            ("weight", b.weight.as_ref().map(span)),
+            ("inertia", b.inertia.as_ref().map(span)),
+        ] {
+            if let Some(s) = s {
+                return self.err(
+                    s,
+                    &format!("{key}.{k}"),
+                    "a beam's mass and inertia follow from mass_per_length, node_masses and node_inertias",
+                );
+            }
+        }
+        if let Some(m) = b.modes.first() {
+            return self.err(
+                span(&m.frequency_hz),
+                &format!("{key}.modes"),
+                "a beam's modes follow from its elements; use kind = \"modal\" to give modes",
+            );
+        }
+        let stations = self.stations(b, key)?;
         let n = stations.len();
         let (Some(mu), Some(ei)) = (&b.mass_per_length, &b.bending_stiffness) else {
             return self.err(

@@ -187,6 +187,63 @@ impl Validator<'_> {
         Ok(RateSchedule { rate, below })
     }
 
+    /// A connector's stiffness: `stiffness`, or `natural_frequency_hz` on the mass at `from`
+    /// (`a`), times `dynamic_to_static`.
+    fn stiffness(
+        &self,
+        net: &Network,
+        c: &schema::ConnectorSpec,
+        a: Attachment,
+        key: &str,
+    ) -> Result<f64> {
+        let stiffness = match (&c.stiffness, &c.natural_frequency_hz) {
+            (Some(k), None) => self.parallel(
+                k,
+                &format!("{key}.stiffness"),
+                &format!("stiffness in {}", self.file.study.units.stiffness()),
+            )?,
+            (None, Some(f)) => {
+                let f = self.positive(f, &format!("{key}.natural_frequency_hz"), "frequency")?;
+                let m = match a {
+                    Attachment::Body { body, .. } => net.bodies[body].mass(),
+                    Attachment::Ground => {
+                        return self.err(
+                            span(&c.from),
+                            &format!("{key}.from"),
+                            "natural_frequency_hz needs a body at `from`",
+                        )
+                    }
+                };
+                m * (2.0 * std::f64::consts::PI * f).powi(2)
+            }
+            (Some(k), Some(_)) => {
+                return self.err(
+                    span(k),
+                    key,
+                    "give `stiffness` or `natural_frequency_hz`, not both",
+                )
+            }
+            (None, None) => {
+                return self.err(
+                    span(&c.name),
+                    key,
+                    "missing field `stiffness` (or `natural_frequency_hz`)",
+                )
+            }
+        };
+        Ok(match &c.dynamic_to_static {
+            Some(r) => {
+                stiffness
+                    * self.positive(
+                        r,
+                        &format!("{key}.dynamic_to_static"),
+                        "dynamic-to-static stiffness ratio",
+                    )?
+            }
+            None => stiffness,
+        })
+    }
+
     pub(super) fn connectors(&self, net: &Network) -> Result<Vec<Connector>> {
         let mut seen = HashSet::new();
         let mut out = Vec::new();
@@ -224,53 +281,7 @@ impl Validator<'_> {
                 }
                 _ => {}
             }
-            let stiffness = match (&c.stiffness, &c.natural_frequency_hz) {
-                (Some(k), None) => self.parallel(
-                    k,
-                    &format!("{key}.stiffness"),
-                    &format!("stiffness in {}", self.file.study.units.stiffness()),
-                )?,
-                (None, Some(f)) => {
-                    let f =
-                        self.positive(f, &format!("{key}.natural_frequency_hz"), "frequency")?;
-                    let m = match a {
-                        Attachment::Body { body, .. } => net.bodies[body].mass(),
-                        Attachment::Ground => {
-                            return self.err(
-                                span(&c.from),
-                                &format!("{key}.from"),
-                                "natural_frequency_hz needs a body at `from`",
-                            )
-                        }
-                    };
-                    m * (2.0 * std::f64::consts::PI * f).powi(2)
-                }
-                (Some(k), Some(_)) => {
-                    return self.err(
-                        span(k),
-                        &key,
-                        "give `stiffness` or `natural_frequency_hz`, not both",
-                    )
-                }
-                (None, None) => {
-                    return self.err(
-                        span(&c.name),
-                        &key,
-                        "missing field `stiffness` (or `natural_frequency_hz`)",
-                    )
-                }
-            };
-            let stiffness = match &c.dynamic_to_static {
-                Some(r) => {
-                    stiffness
-                        * self.positive(
-                            r,
-                            &format!("{key}.dynamic_to_static"),
-                            "dynamic-to-static stiffness ratio",
-                        )?
-                }
-                None => stiffness,
-            };
+            let stiffness = self.stiffness(net, c, a, &key)?;
             let damping = match &c.damping {
                 Some(d) => self.rate(d, &format!("{key}.damping"))?,
                 None => RateSchedule::constant(0.0),

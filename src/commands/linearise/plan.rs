@@ -108,109 +108,26 @@ pub fn load(path: &Path) -> Result<Plan, JobError> {
     let base = path.parent().unwrap_or(Path::new("."));
     let mut dampers: Vec<PlannedDamper> = Vec::new();
     for (i, d) in file.dampers.into_iter().enumerate() {
-        let key = |k: &str| format!("dampers[{i}].{k}");
-        let name = d.name.get_ref().trim().to_string();
-        if name.is_empty() || dampers.iter().any(|o| o.name == name) {
-            return Err(loc
-                .invalid(
-                    d.name.span(),
-                    &key("name"),
-                    "expected a unique, non-empty name",
-                )
-                .into());
+        let damper = DamperCheck {
+            loc: &loc,
+            index: i,
         }
-        let number = |v: &Spanned<f64>, k: &str, positive: bool| -> Result<f64, StudyError> {
-            let x = *v.get_ref();
-            let ok = x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
-            if ok {
-                Ok(x)
-            } else {
-                let want = if positive { "> 0" } else { "≥ 0" };
-                Err(loc.invalid(
-                    v.span(),
-                    &key(k),
-                    format!("expected a finite number {want}, found {x}"),
-                ))
-            }
-        };
-        let hydraulic = match (&d.curve, &d.rate) {
-            (Some(c), None) => {
-                let file = base.join(c.get_ref());
-                Hydraulic::Curve(super::read_curve(&file)?)
-            }
-            (None, Some(r)) => Hydraulic::Rate(number(r, "rate", false)?),
-            _ => {
-                return Err(loc
-                    .invalid(
-                        d.name.span(),
-                        &key("curve"),
-                        "give exactly one of `curve` (a CSV characteristic) or `rate` (a linear damper)",
-                    )
-                    .into())
-            }
-        };
-        let method = match &d.method {
-            None => Method::ThesisArea,
-            Some(m) => Method::parse(m.get_ref()).ok_or_else(|| {
-                loc.invalid(
-                    m.span(),
-                    &key("method"),
-                    format!(
-                        "expected \"thesis-area\" or \"harmonic\", found \"{}\"",
-                        m.get_ref()
-                    ),
-                )
-            })?,
-        };
-        let opt = |v: &Option<Spanned<f64>>, k: &str, positive: bool| {
-            v.as_ref().map(|s| number(s, k, positive)).transpose()
-        };
-        let rubber = match &d.rubber {
-            None => None,
-            Some(r) => Some(Rubber {
-                damping_factor: number(&r.damping_factor, "rubber.damping_factor", false)?,
-                stiffness: number(&r.stiffness, "rubber.stiffness", false)?,
-                mass: number(&r.mass, "rubber.mass", false)?,
-            }),
-        };
-        let angle = opt(&d.angle_deg, "angle_deg", false)?.unwrap_or(0.0);
-        if angle >= 90.0 {
-            let span = d
-                .angle_deg
-                .as_ref()
-                .map(|a| a.span())
-                .unwrap_or(d.name.span());
-            return Err(loc
-                .invalid(
-                    span,
-                    &key("angle_deg"),
-                    format!("expected an angle to the vertical below 90°, found {angle}"),
-                )
-                .into());
-        }
-        let setup = Setup {
-            hydraulic,
-            method,
-            velocity_limit: opt(&d.velocity_limit, "velocity_limit", true)?,
-            amplitude: opt(&d.amplitude, "amplitude", true)?,
-            friction: opt(&d.friction, "friction", false)?.unwrap_or(0.0),
-            rubber,
-            installation: Installation {
-                angle_deg: angle,
-                per_axle: opt(&d.per_axle, "per_axle", true)?.unwrap_or(1.0),
-            },
-        };
-        setup
-            .check()
-            .map_err(|m| loc.invalid(d.name.span(), &key("name"), m))?;
-        dampers.push(PlannedDamper {
-            name,
-            source: d.source,
-            setup,
-        });
+        .damper(d, base, &dampers)?;
+        dampers.push(damper);
     }
-    let seeds = file
-        .seeds
+    Ok(Plan {
+        path: path.to_path_buf(),
+        name: file.linearisation.name,
+        units: file.linearisation.units,
+        notes: file.linearisation.notes,
+        dampers,
+        seeds: seeds(&loc, file.seeds)?,
+    })
+}
+
+/// The plan's seeds, each value finite and non-zero.
+fn seeds(loc: &Locator, specs: Vec<SeedSpec>) -> Result<Vec<Seed>, StudyError> {
+    specs
         .into_iter()
         .map(|s| {
             let location = loc.line_column(s.quantity.span().start);
@@ -229,13 +146,147 @@ pub fn load(path: &Path) -> Result<Plan, JobError> {
                 location,
             })
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(Plan {
-        path: path.to_path_buf(),
-        name: file.linearisation.name,
-        units: file.linearisation.units,
-        notes: file.linearisation.notes,
-        dampers,
-        seeds,
-    })
+        .collect()
+}
+
+/// The checks of `[[dampers]]` entry `index`.
+struct DamperCheck<'a> {
+    loc: &'a Locator<'a>,
+    index: usize,
+}
+
+impl DamperCheck<'_> {
+    fn key(&self, k: &str) -> String {
+        format!("dampers[{}].{k}", self.index)
+    }
+
+    /// A finite number, > 0 when `positive`, else ≥ 0.
+    fn number(&self, v: &Spanned<f64>, k: &str, positive: bool) -> Result<f64, StudyError> {
+        let x = *v.get_ref();
+        let ok = x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
+        if ok {
+            Ok(x)
+        } else {
+            let want = if positive { "> 0" } else { "≥ 0" };
+            Err(self.loc.invalid(
+                v.span(),
+                &self.key(k),
+                format!("expected a finite number {want}, found {x}"),
+            ))
+        }
+    }
+
+    /// [`Self::number`] of an optional key.
+    fn opt(
+        &self,
+        v: &Option<Spanned<f64>>,
+        k: &str,
+        positive: bool,
+    ) -> Result<Option<f64>, StudyError> {
+        v.as_ref().map(|s| self.number(s, k, positive)).transpose()
+    }
+
+    /// `curve` (relative to `base`) or `rate`: exactly one.
+    fn hydraulic(&self, d: &DamperSpec, base: &Path) -> Result<Hydraulic, JobError> {
+        Ok(match (&d.curve, &d.rate) {
+            (Some(c), None) => {
+                let file = base.join(c.get_ref());
+                Hydraulic::Curve(super::read_curve(&file)?)
+            }
+            (None, Some(r)) => Hydraulic::Rate(self.number(r, "rate", false)?),
+            _ => {
+                return Err(self
+                    .loc
+                    .invalid(
+                        d.name.span(),
+                        &self.key("curve"),
+                        "give exactly one of `curve` (a CSV characteristic) or `rate` (a linear damper)",
+                    )
+                    .into())
+            }
+        })
+    }
+
+    /// `method`, thesis-area by default.
+    fn method(&self, d: &DamperSpec) -> Result<Method, StudyError> {
+        match &d.method {
+            None => Ok(Method::ThesisArea),
+            Some(m) => Method::parse(m.get_ref()).ok_or_else(|| {
+                self.loc.invalid(
+                    m.span(),
+                    &self.key("method"),
+                    format!(
+                        "expected \"thesis-area\" or \"harmonic\", found \"{}\"",
+                        m.get_ref()
+                    ),
+                )
+            }),
+        }
+    }
+
+    /// The entry as a damper, its name unique among `taken`.
+    fn damper(
+        &self,
+        d: DamperSpec,
+        base: &Path,
+        taken: &[PlannedDamper],
+    ) -> Result<PlannedDamper, JobError> {
+        let name = d.name.get_ref().trim().to_string();
+        if name.is_empty() || taken.iter().any(|o| o.name == name) {
+            return Err(self
+                .loc
+                .invalid(
+                    d.name.span(),
+                    &self.key("name"),
+                    "expected a unique, non-empty name",
+                )
+                .into());
+        }
+        let hydraulic = self.hydraulic(&d, base)?;
+        let method = self.method(&d)?;
+        let rubber = match &d.rubber {
+            None => None,
+            Some(r) => Some(Rubber {
+                damping_factor: self.number(&r.damping_factor, "rubber.damping_factor", false)?,
+                stiffness: self.number(&r.stiffness, "rubber.stiffness", false)?,
+                mass: self.number(&r.mass, "rubber.mass", false)?,
+            }),
+        };
+        let angle = self.opt(&d.angle_deg, "angle_deg", false)?.unwrap_or(0.0);
+        if angle >= 90.0 {
+            let span = d
+                .angle_deg
+                .as_ref()
+                .map(|a| a.span())
+                .unwrap_or(d.name.span());
+            return Err(self
+                .loc
+                .invalid(
+                    span,
+                    &self.key("angle_deg"),
+                    format!("expected an angle to the vertical below 90°, found {angle}"),
+                )
+                .into());
+        }
+        let setup = Setup {
+            hydraulic,
+            method,
+            velocity_limit: self.opt(&d.velocity_limit, "velocity_limit", true)?,
+            amplitude: self.opt(&d.amplitude, "amplitude", true)?,
+            friction: self.opt(&d.friction, "friction", false)?.unwrap_or(0.0),
+            rubber,
+            installation: Installation {
+                angle_deg: angle,
+                per_axle: self.opt(&d.per_axle, "per_axle", true)?.unwrap_or(1.0),
+            },
+        };
+        setup
+            .check()
+            .map_err(|m| self.loc.invalid(d.name.span(), &self.key("name"), m))?;
+        Ok(PlannedDamper {
+            name,
+            source: d.source,
+            setup,
+        })
+    }
 }

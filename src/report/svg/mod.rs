@@ -12,6 +12,7 @@
 //! system or bundled fonts are needed.
 
 use std::fmt::Display;
+use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use plotters::backend::SVGBackend;
@@ -310,21 +311,8 @@ impl Layers<'_, '_> {
             .markers
             .iter()
             .map(|m| {
-                // Keep the label inside the plotting area: put it left of
-                // markers in the right quarter and below markers near the top.
-                let (px, py) = chart.backend_coord(&(m.x, m.y));
-                let right = px > x_pixels.start + (x_pixels.end - x_pixels.start) * 3 / 4;
-                let top = py < y_pixels.start + MARKER_LABEL_ROOM;
-                let (h_pos, dx) = if right {
-                    (HPos::Right, -MARKER_LABEL_OFFSET)
-                } else {
-                    (HPos::Left, MARKER_LABEL_OFFSET)
-                };
-                let (v_pos, dy) = if top {
-                    (VPos::Top, MARKER_LABEL_OFFSET)
-                } else {
-                    (VPos::Bottom, -MARKER_LABEL_OFFSET)
-                };
+                let at = chart.backend_coord(&(m.x, m.y));
+                let ((h_pos, dx), (v_pos, dy)) = label_place(at, &x_pixels, &y_pixels);
                 let style = TextStyle::from((FONT, 13).into_font()).pos(Pos::new(h_pos, v_pos));
                 EmptyElement::at((m.x, m.y))
                     + Circle::new((0, 0), MARKER_RADIUS, marker_style)
@@ -335,6 +323,29 @@ impl Layers<'_, '_> {
 
         Ok(())
     }
+}
+
+/// Where a marker's label goes, relative to the marker at pixel `(px, py)`: left of markers
+/// in the right quarter of the plotting area and below markers near its top, so the label
+/// stays inside.
+fn label_place(
+    (px, py): (i32, i32),
+    x_pixels: &Range<i32>,
+    y_pixels: &Range<i32>,
+) -> ((HPos, i32), (VPos, i32)) {
+    let right = px > x_pixels.start + (x_pixels.end - x_pixels.start) * 3 / 4;
+    let top = py < y_pixels.start + MARKER_LABEL_ROOM;
+    let h = if right {
+        (HPos::Right, -MARKER_LABEL_OFFSET)
+    } else {
+        (HPos::Left, MARKER_LABEL_OFFSET)
+    };
+    let v = if top {
+        (VPos::Top, MARKER_LABEL_OFFSET)
+    } else {
+        (VPos::Bottom, -MARKER_LABEL_OFFSET)
+    };
+    (h, v)
 }
 
 /// Stringify a backend error.
