@@ -3,8 +3,8 @@
 //! number. Errors name the file, the row (the file's line number, header = 1) and column
 //! (1-based) and the column's name — bad data is normal input (exit 2).
 //!
-//! Layer: the ground (the one CSV reader; nothing from the crate below it). [`crate::study`]
-//! reads the files a study names with it, [`crate::commands`] the records, damper curves and
+//! Layer: the ground (the one CSV reader; nothing from the crate below it). `study`
+//! reads the files a study names with it, `commands` the records, damper curves and
 //! comfort inputs a user names on the command line.
 
 use std::path::{Path, PathBuf};

@@ -4,8 +4,8 @@
 //! rates and ride-comfort criteria.
 //!
 //! Layer: above [`crate::model`] (which it reads, never changes) and [`crate::linalg`],
-//! below [`crate::optimise`]. It knows no study files: whatever a study adds (its cases, its
-//! runs) is assembled by [`crate::study`] or [`crate::commands`] and handed down.
+//! below `optimise`. It knows no study files: whatever a study adds (its cases, its
+//! runs) is assembled by `study` or `commands` and handed down.
 
 pub mod comfort;
 pub mod decoupled;

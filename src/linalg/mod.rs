@@ -1,8 +1,8 @@
 //! Small dense kernels the analyses share: the generalised symmetric eigenproblem and a
 //! complex LU that works in caller-owned buffers (one allocation per sweep, not per point).
 //!
-//! Layer: the ground; it imports nothing from the crate. [`crate::model`] and
-//! [`crate::analysis`] call it.
+//! Layer: the ground; it imports nothing from the crate. `model` and
+//! `analysis` call it.
 
 use nalgebra::{Complex, DMatrix, DVector, SymmetricEigen};
 

@@ -1,7 +1,7 @@
 //! What the time-domain run adds to the linear network: nonlinear connector laws, speed-
 //! dependent tyre damping and the transient inputs (§4.1.2.1 drop test, force histories,
 //! road profiles, §8.1). The frequency-domain jobs never see these; `optimise simulate`
-//! integrates them ([`crate::analysis::transient`]).
+//! integrates them (`analysis::transient`).
 //!
 //! Sign convention: a connector's deflection d = (motion of `from`) − (motion of `to`), so
 //! ḋ > 0 is extension (rebound for a suspension from body to axle) and its force is tension

@@ -3,7 +3,7 @@
 //! input never leaves half a report behind.
 //!
 //! Layer: ground primitives (tables, plots, markdown, the artifact writer); it imports nothing
-//! from the crate. [`crate::commands`] renders its typed results with them.
+//! from the crate. `commands` renders its typed results with them.
 
 pub mod carpet;
 pub mod markdown;

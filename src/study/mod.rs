@@ -7,7 +7,7 @@
 //!
 //! This is the only layer that knows TOML. It builds the inputs of the layers below — the
 //! [`crate::model`] network, cases, load and outputs, the [`crate::analysis`] estimates, the
-//! [`crate::optimise`] problem — and [`crate::commands`] above it runs the jobs on a
+//! [`crate::optimise`] problem — and `commands` above it runs the jobs on a
 //! [`Study`]. Parsing is `schema` (serde), checking the `validate*` files on one
 //! `validator`; errors are [`StudyError`], located by `error`'s `Locator`.
 //!
