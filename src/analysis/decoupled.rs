@@ -2,6 +2,9 @@
 //! (eqs 3.3(2)–(7)) and damping factors (eqs 3.4(3)–(7)), and two-DOF bounce/pitch
 //! frequencies with their centres of oscillation (A.2.3, A.2.4, where the thesis reads
 //! Mather's charts instead of solving).
+//!
+//! Neighbours: uses `linalg`, `model`; used by `commands::mounts`, `commands::summary`,
+//! `optimise::design`, `optimise::evaluate`, `study::error`, `study::optimisation`.
 
 use std::f64::consts::PI;
 

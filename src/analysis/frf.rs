@@ -1,6 +1,11 @@
 //! Frequency response: solve (K − ω²M + iωC(ω) + iH) x = F per frequency and turn x into each
 //! output's response per unit force, (iω)^p · cᵀx / P (p = 2: the thesis's 'transfer mobility',
 //! acceleration / force at the tyre, §3.7.7).
+//!
+//! Neighbours: uses `linalg`, `linalg::lanes`, `model`; used by `analysis::peaks`,
+//! `analysis::shake`, `commands`, `commands::compare`, `commands::frf`, `commands::identify`,
+//! `optimise`, `optimise::evaluate`, `optimise::sensitivity`, `optimise::sqp`, `optimise::sweep`,
+//! `study::frf_paths_test`.
 
 use std::mem::MaybeUninit;
 

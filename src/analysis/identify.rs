@@ -18,6 +18,8 @@
 //! Estimators, per frequency, over records r: G_ff = Σ|F_r|², G_yy = Σ|Y_r|²,
 //! G_fy = Σ F_r* Y_r; H1 = G_fy/G_ff (unbiased by noise on the response), H2 = G_yy/G_fy*
 //! (unbiased by noise on the force), coherence γ² = |G_fy|²/(G_ff G_yy) = H1/H2.
+//!
+//! Neighbours: uses `analysis::spectra`; used by `commands::identify`.
 
 use std::f64::consts::PI;
 

@@ -26,6 +26,8 @@
 //! .unwrap();
 //! assert!((out[2][0] - (-1.0f64).exp()).abs() < 1e-7);
 //! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `analysis::transient`.
 
 /// Error control and limits.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -14,6 +14,9 @@
 //! dense scan's; that none is missed rests on the tests above being conservative, which
 //! `tests/adaptive_scan.rs` checks against the full scan on every shipped study and on random
 //! designs of their design spaces (it fails without the shoulder test).
+//!
+//! Neighbours: uses `analysis::frf`; used by `analysis::shake`, `commands::frf`,
+//! `optimise::evaluate`.
 
 use nalgebra::Complex;
 

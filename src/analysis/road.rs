@@ -11,6 +11,9 @@
 //! variance is Σ Gd(nᵢ) Δnᵢ ≈ ∫ Gd dn and its spectrum follows the class line. Phases come
 //! from SplitMix64 (Steele, Lea & Flood 2014), kept in-house: a 10-line generator whose
 //! sequence never changes under us, so a seed names the same road in every version.
+//!
+//! Neighbours: uses nothing else in the crate; used by `analysis::transient`,
+//! `commands::simulate`, `study::optimisation`, `study::simulation`.
 
 use std::f64::consts::PI;
 

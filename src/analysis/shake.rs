@@ -2,6 +2,9 @@
 //! A.2.6, Den Hartog's absorber optimum of A.4, the mode that a DOF dominates, the
 //! dynamic-to-static mount stiffness ratio that puts that mode at a target frequency, and
 //! the % decrease of an output's peak between two damping cases (Table 5.2).
+//!
+//! Neighbours: uses `analysis::frf`, `analysis::peaks`, `model`; used by
+//! `commands::shake_summary`, `study::shake_sections`, `study::validate_shake`.
 
 use crate::analysis::frf::{FrfEngine, SingularAt};
 use crate::analysis::modes::{undamped_modes, UndampedMode};

@@ -7,6 +7,8 @@
 //! transform of the samples times the zero-order-hold factor δt (sin φ/φ) e^{−jφ}. The
 //! factor is common to force and response, so the two methods give the same transfer
 //! mobility; the FFT evaluates the same transform on the bins kΔf of the padded length.
+//!
+//! Neighbours: uses nothing else in the crate; used by `analysis::identify`.
 
 use std::f64::consts::PI;
 

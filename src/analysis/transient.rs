@@ -14,6 +14,9 @@
 //! uses each rate above its switch, and the nonlinear damper curves of `[simulation]` are the
 //! way to model the low-velocity slope. Hysteretic loss factors have no causal time-domain
 //! form and are refused.
+//!
+//! Neighbours: uses `analysis::integrate`, `analysis::road`, `model`, `model::nonlinear`, `units`;
+//! used by `commands`, `commands::simulate`.
 
 use nalgebra::{DMatrix, DVector};
 

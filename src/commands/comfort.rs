@@ -1,5 +1,7 @@
 //! `optimise comfort RECORD.csv --column NAME`: ISO 2631-1 measures of one acceleration
 //! column of a record sampled at a fixed step → comfort.csv (`name,value,unit`).
+//!
+//! Neighbours: uses `analysis::comfort`, `record`, `report`, `report::table`, `units`.
 
 use std::path::Path;
 

@@ -2,6 +2,9 @@
 //! rigid_counterpart`): one `compare_<output>.svg` per output both studies have, with every
 //! damping case both have, so the shake model's extra resonance and its shifts show against
 //! the six-DOF car of fig. 3.1.
+//!
+//! Neighbours: uses `analysis::frf`, `model`, `report`, `report::svg`, `study`; used by
+//! `commands::frf`.
 
 use crate::analysis::frf::FrfEngine;
 use crate::model::response_unit;

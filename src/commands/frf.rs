@@ -1,5 +1,8 @@
 //! `optimise frf`: transfer mobility of every output for every case → frf.csv, peaks.csv and
 //! one SVG per output with the cases overlaid (figs 3.5–3.10).
+//!
+//! Neighbours: uses `analysis::frf`, `analysis::peaks`, `commands::compare`, `model`, `report`,
+//! `report::svg`, `report::table`, `study`; used by `commands::mounts`.
 
 use nalgebra::Complex;
 

@@ -6,6 +6,9 @@
 //! [`run`] reads the records, estimates H and sweeps the model ([`Identified`]); [`render`]
 //! writes the tables and plots. Below: `analysis::identify` (the estimators), `record` (the
 //! CSV reader).
+//!
+//! Neighbours: uses `analysis::frf`, `analysis::identify`, `record`, `report`, `report::svg`,
+//! `report::table`, `study`.
 
 use std::path::PathBuf;
 

@@ -1,5 +1,8 @@
 //! The reproduction table: each seed (a thesis figure) beside the computed quantity it names,
 //! after the study's derived quantities are added to the known ones.
+//!
+//! Neighbours: uses `report::table`, `study`; used by `commands::linearise`, `commands::mounts`,
+//! `commands::summary`.
 
 use std::collections::BTreeMap;
 use std::path::Path;

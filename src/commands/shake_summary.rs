@@ -5,6 +5,9 @@
 //!
 //! [`run`] computes what the sections need beyond the summary's quantities ([`ShakeSummary`]);
 //! [`render`] writes them. `summary` (its only caller) owns the rest of the report.
+//!
+//! Neighbours: uses `analysis`, `analysis::shake`, `report`, `report::markdown`, `report::table`,
+//! `study`; used by `commands::summary`.
 
 use std::collections::BTreeMap;
 

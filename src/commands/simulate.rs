@@ -4,6 +4,9 @@
 //!
 //! [`run`] applies the command-line overrides and integrates ([`Simulated`], through
 //! [`Study::simulate`] and `analysis::transient`); [`render`] writes the CSV and the plots.
+//!
+//! Neighbours: uses `analysis::road`, `analysis::transient`, `model`, `model::nonlinear`,
+//! `report`, `report::svg`, `report::table`, `study`, `units`.
 
 use crate::analysis::transient::{road_fade_in, TransientRecord};
 use crate::model::nonlinear::{RoadSurface, Simulation, TransientInput};

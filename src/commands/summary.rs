@@ -4,6 +4,9 @@
 //!
 //! [`run`] computes a [`Summary`] (with the shake sections of [`super::shake_summary`] and
 //! the seeds of [`super::reproduction`]); [`render`] turns it into files and console text.
+//!
+//! Neighbours: uses `analysis`, `analysis::decoupled`, `commands::reproduction`,
+//! `commands::shake_summary`, `report`, `report::markdown`, `report::table`, `study`, `units`.
 
 use std::collections::BTreeMap;
 

@@ -1,4 +1,6 @@
 //! Assembly of a [`Network`] into named DOFs and the matrices M, K, H and C(ω).
+//!
+//! Neighbours: uses `model::network`; used by `model::check`, `model::probe`.
 
 use nalgebra::{DMatrix, DVector};
 

@@ -1,6 +1,8 @@
 //! Is the model restrained? A DOF that no spring holds (a body joined to the rest only by
 //! dampers, or not at all) makes K singular: no static deflection, no FRF at 0 Hz, a rigid-body
 //! mode at 0 Hz. Say which DOF is free instead of returning infinities.
+//!
+//! Neighbours: uses `linalg`, `model::assembly`.
 
 use nalgebra::Complex;
 

@@ -15,6 +15,8 @@
 //!
 //! The modal form assumes its bending shapes are mass-orthogonal to the rigid motions (true
 //! of a free-free beam's modes; [`ModalBody::from_beam`] builds one that is).
+//!
+//! Neighbours: uses `linalg`; used by `model::network`, `study::validate_bodies`.
 
 use std::f64::consts::PI;
 

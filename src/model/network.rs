@@ -4,6 +4,8 @@
 //! car from a body's centre of gravity, positive forward; pitch θ is positive when the front
 //! rises, so a point at station x on a rigid body moves z + x·θ (eq. 3.1.1(1): z1 + aθ5 at the
 //! front engine mount, z1 − bθ5 at the rear one).
+//!
+//! Neighbours: uses `model::flexible`; used by `model::assembly`, `model::probe`.
 
 use super::flexible::{Beam, ModalBody};
 

@@ -6,6 +6,9 @@
 //! Sign convention: a connector's deflection d = (motion of `from`) − (motion of `to`), so
 //! ḋ > 0 is extension (rebound for a suspension from body to axle) and its force is tension
 //! positive: a damper resists extension with +F, compression (bump) with −F.
+//!
+//! Neighbours: uses `units`; used by `analysis::transient`, `commands::simulate`,
+//! `study::simulation`.
 
 use crate::units::UnitSystem;
 

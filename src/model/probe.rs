@@ -1,5 +1,7 @@
 //! What a study measures and where it pushes: outputs as linear combinations of the DOFs,
 //! the excitation as a force at an attachment point.
+//!
+//! Neighbours: uses `model::assembly`, `model::network`, `units`.
 
 use nalgebra::DVector;
 

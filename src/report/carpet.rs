@@ -2,6 +2,8 @@
 //! variables, infeasible cells greyed, the optimum and the as-built design marked. Drawn in
 //! unit-cube coordinates so linear and log variables share one code path; tick labels show
 //! the physical values.
+//!
+//! Neighbours: uses `report::svg`, `report::table`; used by `commands::mounts`.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;

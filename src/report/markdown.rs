@@ -1,4 +1,7 @@
 //! Markdown reports: a title, sections of prose and tables, images by relative link.
+//!
+//! Neighbours: uses `report::table`; used by `commands::mounts`, `commands::shake_summary`,
+//! `commands::summary`.
 
 use super::table::Table;
 

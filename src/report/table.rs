@@ -1,4 +1,9 @@
 //! CSV tables (the output contract of DESIGN.md) and aligned text tables for the console.
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands::comfort`, `commands::frf`,
+//! `commands::identify`, `commands::linearise`, `commands::mounts`, `commands::reproduction`,
+//! `commands::shake_summary`, `commands::simulate`, `commands::summary`, `commandses`,
+//! `report::carpet`, `report::markdown`.
 
 /// A table with a header row, rendered as CSV or as aligned text.
 #[derive(Clone, Debug, Default)]

@@ -1,4 +1,7 @@
 //! Errors a study file can have, each pointing at the file, line:column and key.
+//!
+//! Neighbours: uses `analysis::decoupled`, `model`, `record`; used by `study::optimisation`,
+//! `study::simulation`, `study::validate`, `study::validate_network`, `study::validator`.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};

@@ -1,4 +1,6 @@
 //! Frequency grids.
+//!
+//! Neighbours: uses nothing else in the crate; used by `study::optimisation`, `study::validate`.
 
 /// Where a frequency response is sampled.
 #[derive(Clone, Debug, PartialEq)]

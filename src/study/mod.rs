@@ -63,6 +63,11 @@
 //! assert!(err.contains("road"), "{err}");
 //! # Ok::<(), shake::study::StudyError>(())
 //! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands`, `commands::compare`,
+//! `commands::frf`, `commands::identify`, `commands::linearise`, `commands::linearise::plan`,
+//! `commands::mounts`, `commands::reproduction`, `commands::shake_summary`, `commands::simulate`,
+//! `commands::summary`, `commandses`, `optimise::design`, `optimise::evaluate`.
 
 mod error;
 pub mod grid;

@@ -1,5 +1,9 @@
 //! The study file as written: serde types that mirror the TOML, with spans kept on every
 //! value that validation may need to point at. Nothing here checks meaning; `validate` does.
+//!
+//! Neighbours: uses `study::optimisation`, `study::schema_shake`, `study::simulation`, `units`;
+//! used by `study::validate`, `study::validate_bodies`, `study::validate_network`,
+//! `study::validate_shake`, `study::validator`.
 
 use std::collections::BTreeMap;
 use std::fmt;

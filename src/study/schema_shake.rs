@@ -2,6 +2,8 @@
 //! A.2.6, A.4): beam and modal body tables, and the summary sections that compare the
 //! thesis's Tables 5.1 and 5.2 and its absorber arithmetic. Meaning is checked in
 //! `validate_shake`.
+//!
+//! Neighbours: uses nothing else in the crate; used by `study::schema`.
 
 use serde::Deserialize;
 use toml::Spanned;

@@ -1,5 +1,7 @@
 //! The validated 'shake' summary sections of a study (A.2.6, A.4, Tables 5.1 and 5.2): what
 //! `optimise summary` computes and compares beyond the six-DOF estimates.
+//!
+//! Neighbours: uses `analysis::shake`; used by `study::validate_shake`.
 
 /// A.2.6: the effective mass m7 of a foundation that shifts a mass's frequency from
 /// `rigid_hz` (rigid foundation) to `measured_hz`, by Den Hartog's factor √((m1 + m7)/m7).

@@ -2,6 +2,9 @@
 //! keys). Frequency-domain jobs ignore it. Data files it names (damper curves, force
 //! histories, road profiles) are read relative to the study's folder and checked here, so a
 //! bad file fails at load time with its own row and column.
+//!
+//! Neighbours: uses `analysis::road`, `model`, `model::nonlinear`, `record`, `study::error`,
+//! `units`; used by `study::schema`, `study::validate`.
 
 use std::collections::HashSet;
 use std::path::Path;

@@ -3,6 +3,9 @@
 //! [`super::validator`], the network in [`super::validate_network`] and
 //! [`super::validate_bodies`], the estimates in [`super::validate_estimates`], the shake
 //! sections in [`super::validate_shake`], `[simulation]` in [`super::simulation`].
+//!
+//! Neighbours: uses `model`, `study::error`, `study::grid`, `study::optimisation`,
+//! `study::schema`, `study::simulation`, `study::validator`.
 
 use std::path::Path;
 

@@ -2,6 +2,10 @@
 //! finite numbers, identifiers, unique and resolved names. The `validate*` files build the
 //! study's parts on it; it knows only the parsed file ([`super::schema`]) and the errors
 //! ([`super::error`]).
+//!
+//! Neighbours: uses `model`, `study::error`, `study::schema`; used by `study::validate`,
+//! `study::validate_bodies`, `study::validate_estimates`, `study::validate_network`,
+//! `study::validate_shake`.
 
 use std::collections::HashSet;
 use std::ops::Range;

@@ -1,6 +1,8 @@
 //! The sinusoidal comfort criteria the thesis surveys (§1.3.1): Janeway's recommended limit,
 //! Dieckmann's K value, Sperling's comfort index W_z and its averages. Each takes the
 //! amplitude in the unit its author used (the thesis says which); none converts silently.
+//!
+//! Neighbours: uses nothing else in the crate.
 
 /// Janeway's three segments, eq. 1.3.1(1): J = K·z·w^x with (K, x) = (1/6, 3) for 1–6 Hz,
 /// (1, 2) for 6–20 Hz and (20, 1) for 20–60 Hz; z in inches, w in Hz. `None` outside 1–60 Hz,

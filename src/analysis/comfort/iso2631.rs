@@ -11,6 +11,8 @@
 //!   a_w = √∫ |W(f)·H(f)|² S(f) df, with S the one-sided PSD of the input (force or road
 //!   displacement) and |H| the magnitude of acceleration per unit input (a transfer mobility
 //!   in the thesis's sense).
+//!
+//! Neighbours: uses nothing else in the crate; used by `optimise::evaluate`.
 
 use nalgebra::Complex;
 use rustfft::FftPlanner;

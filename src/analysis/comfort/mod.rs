@@ -14,6 +14,8 @@
 //! // W_k is close to 1 there: a_w ≈ √(0.01·4) = 0.2.
 //! assert!((aw - 0.2).abs() < 0.01);
 //! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands::comfort`.
 
 pub mod classic;
 pub mod iso2631;

@@ -8,6 +8,9 @@
 //!
 //! with Q₁ = Q₂ = 1/√2 and the parameters of Table A.2. A weighting with no transition or step
 //! omits those sections.
+//!
+//! Neighbours: uses nothing else in the crate; used by `optimise::evaluate`,
+//! `study::optimisation`.
 
 use nalgebra::Complex;
 use std::f64::consts::{PI, SQRT_2};

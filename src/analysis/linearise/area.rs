@@ -2,6 +2,8 @@
 //! uses Simpson's rule; Simpson's 1/3 rule needs an even number of equal intervals, so a table
 //! with an odd number of equal intervals gets the 3/8 rule on its last three (as
 //! `scipy.integrate.simpson` does), and unequal spacing falls back to the trapezoid rule.
+//!
+//! Neighbours: uses nothing else in the crate.
 
 use std::fmt;
 

@@ -1,6 +1,8 @@
 //! A measured damper characteristic (figs 4.12–4.14): peak resistance on the extension
 //! (rebound) and compression (bump) strokes against peak piston velocity, as a carding
 //! machine gives it (§4.1.2). Forces are magnitudes on both strokes.
+//!
+//! Neighbours: uses nothing else in the crate.
 
 /// What is wrong with a characteristic, by row (1-based, counting the first data row as 1)
 /// and column name, so a caller can name the file.

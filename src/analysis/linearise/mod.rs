@@ -23,6 +23,9 @@
 //! assert!((thesis_area_rate(&d, 20.0).unwrap().rate - 20.0).abs() < 1e-12);
 //! assert!((harmonic_rate(&d, 15.0).unwrap() - 20.0).abs() < 1e-12);
 //! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands::linearise`,
+//! `commands::linearise::options`, `commands::linearise::plan`.
 
 mod area;
 mod curve;

@@ -3,6 +3,9 @@
 //! Two inputs: one damper characteristic (`velocity,extension_force,compression_force` CSV)
 //! with its options on the command line, or a plan (TOML) of several dampers with the
 //! thesis's printed values, which also writes `reproduction.csv`.
+//!
+//! Neighbours: uses `analysis::linearise`, `commands::reproduction`, `record`, `report`,
+//! `report::table`, `study`, `units`.
 
 mod options;
 mod plan;

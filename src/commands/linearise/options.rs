@@ -1,4 +1,6 @@
 //! The command-line form of a linearisation: one characteristic file and its options.
+//!
+//! Neighbours: uses `analysis::linearise`, `report`, `units`.
 
 use std::path::Path;
 

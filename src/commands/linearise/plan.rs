@@ -1,6 +1,8 @@
 //! A linearisation plan: several measured or rated dampers, each with its friction, rubber,
 //! inclination and count per axle, and the thesis's printed values to compare (A.2.1). TOML,
 //! every key checked, errors by file, line:column and key.
+//!
+//! Neighbours: uses `analysis::linearise`, `study`, `units`.
 
 use std::path::{Path, PathBuf};
 

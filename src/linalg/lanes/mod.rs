@@ -9,6 +9,8 @@
 //! slices) performs — IEEE multiply, divide and fused multiply-add, each correctly rounded —
 //! so a point's result has the same bits whichever width solved it, and on any machine (the
 //! scalar `f64::mul_add` is the same fused operation, in hardware or in libm).
+//!
+//! Neighbours: uses nothing else in the crate; used by `analysis::frf`.
 
 use std::mem::MaybeUninit;
 

@@ -1,5 +1,7 @@
 //! Axis geometry of the SVG plots: which points a scale can show, the data bounds, the
 //! padded axis ranges and the tick labels. Knows nothing of plotters; [`super`] draws with it.
+//!
+//! Neighbours: uses nothing else in the crate.
 
 use std::ops::Range;
 

@@ -10,6 +10,10 @@
 //! writes `<text>` elements itself and leaves glyph rendering to the viewer,
 //! and plotters' built-in crude text-size estimate is enough for layout. No
 //! system or bundled fonts are needed.
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands`, `commands::compare`,
+//! `commands::frf`, `commands::identify`, `commands::mounts`, `commands::simulate`,
+//! `report::carpet`.
 
 use std::fmt::Display;
 use std::ops::Range;
