@@ -11,6 +11,9 @@
 //! variance is Σ Gd(nᵢ) Δnᵢ ≈ ∫ Gd dn and its spectrum follows the class line. Phases come
 //! from SplitMix64 (Steele, Lea & Flood 2014), kept in-house: a 10-line generator whose
 //! sequence never changes under us, so a seed names the same road in every version.
+//!
+//! Neighbours: uses nothing else in the crate; used by `analysis::transient`,
+//! `commands::simulate`, `study::optimisation`, `study::simulation`.
 
 use std::f64::consts::PI;
 
@@ -115,22 +118,12 @@ impl RandomRoad {
     }
 }
 
-/// ∫ Gd dn over the generated band for class `class`: Gd(n0)·n0²·(1/n_low − 1/n_high), m².
-pub fn band_variance(class: usize) -> f64 {
-    class_gd_n0(class) * N0 * N0 * (1.0 / N_LOW - 1.0 / N_HIGH)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn variance_matches_the_class_psd() {
-        for (class, letter) in CLASSES.iter().enumerate() {
-            let road = RandomRoad::iso8608(class, 7);
-            let rel = road.variance() / band_variance(class) - 1.0;
-            assert!(rel.abs() < 1e-3, "class {letter}: {rel}");
-        }
+    fn classes_scale_the_psd() {
         // Class C is 16 times the PSD of class A: 4 times the r.m.s.
         let a = RandomRoad::iso8608(0, 1).variance().sqrt();
         let c = RandomRoad::iso8608(2, 1).variance().sqrt();

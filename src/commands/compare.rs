@@ -2,13 +2,16 @@
 //! rigid_counterpart`): one `compare_<output>.svg` per output both studies have, with every
 //! damping case both have, so the shake model's extra resonance and its shifts show against
 //! the six-DOF car of fig. 3.1.
+//!
+//! Neighbours: uses `analysis::frf`, `model`, `report`, `report::svg`, `study`; used by
+//! `commands::frf`.
 
 use crate::analysis::frf::FrfEngine;
-use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
+use crate::model::response_unit;
+use crate::report::svg::{render_line_plot, LinePlot, Series};
 use crate::report::Artifacts;
 use crate::study::Study;
 
-use super::frf::response_unit;
 use super::JobError;
 
 /// |H| of output `name` of `study` under case `case` over `frequencies`.
@@ -80,15 +83,12 @@ pub fn add_overlays(
             probe.name,
             response_unit(study.units, probe)
         );
-        let svg = render_line_plot(&LinePlot {
-            title: &title,
-            x_label: "frequency, Hz",
-            y_label: &y_label,
-            x_scale: Scale::Log,
-            y_scale: Scale::Log,
-            series: &series,
-            markers: &[],
-        })?;
+        let svg = render_line_plot(&LinePlot::frequency_response(
+            &title,
+            &y_label,
+            &series,
+            &[],
+        ))?;
         out.file(format!("compare_{}.svg", probe.name), svg);
     }
     Ok(())

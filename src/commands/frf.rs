@@ -1,27 +1,21 @@
 //! `optimise frf`: transfer mobility of every output for every case → frf.csv, peaks.csv and
 //! one SVG per output with the cases overlaid (figs 3.5–3.10).
+//!
+//! Neighbours: uses `analysis::frf`, `analysis::peaks`, `commands::compare`, `model`, `report`,
+//! `report::svg`, `report::table`, `study`; used by `commands::mounts`.
 
 use nalgebra::Complex;
 
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::peaks::{refined_peaks, Peak};
-use crate::model::Probe;
-use crate::report::svg::{render_line_plot, LinePlot, Marker, Scale, Series};
+// `mounts` still imports it from here; the function lives in `model`.
+pub use crate::model::response_unit;
+use crate::report::svg::{render_line_plot, LinePlot, Marker, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::{FrequencyGrid, Study};
-use crate::units::UnitSystem;
 
 use super::JobError;
-
-/// Unit of an output's response per unit force.
-pub fn response_unit(units: UnitSystem, probe: &Probe) -> String {
-    if probe.is_rotation() {
-        units.rotational_response_per_force(probe.quantity.order())
-    } else {
-        units.translational_response_per_force(probe.quantity.order())
-    }
-}
 
 /// One case's sweep and peaks.
 pub struct CaseResponse {
@@ -78,19 +72,14 @@ fn plotting_grid(frequencies: &[f64]) -> Vec<f64> {
     f
 }
 
-/// Run the job on `grid` (the study's when `None`).
-pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
-    let frequencies = grid.unwrap_or(&study.grid).frequencies();
-    let results = responses(study, &frequencies)?;
-    let mut table = Table::new(&[
-        "case",
-        "output",
-        "frequency_hz",
-        "magnitude",
-        "phase_deg",
-        "unit",
-    ]);
-    let mut peaks = Table::new(&[
+/// frf.csv, peaks.csv and the console's table of refined peaks.
+fn tables(
+    study: &Study,
+    frequencies: &[f64],
+    results: &[CaseResponse],
+    units: &[String],
+) -> (Table, Table, Table) {
+    let columns = [
         "case",
         "output",
         "frequency_hz",
@@ -98,14 +87,12 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
         "phase_deg",
         "unit",
         "note",
-    ]);
+    ];
+    // peaks.csv is frf.csv's columns and a note.
+    let mut table = Table::new(&columns[..6]);
+    let mut peaks = Table::new(&columns);
     let mut console = Table::new(&["case", "output", "peak Hz", "|H|", "unit", "note"]);
-    let units: Vec<String> = study
-        .outputs
-        .iter()
-        .map(|p| response_unit(study.units, p))
-        .collect();
-    for r in &results {
+    for r in results {
         for (o, probe) in study.outputs.iter().enumerate() {
             for (i, &f) in frequencies.iter().enumerate() {
                 let h = r.response[i][o];
@@ -144,6 +131,68 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
             }
         }
     }
+    (table, peaks, console)
+}
+
+/// Output `o`'s plot: every case's curve through `plot_f` (`plot_r[case][point][output]`),
+/// each case's largest refined peak marked.
+fn output_plot(
+    study: &Study,
+    o: usize,
+    unit: &str,
+    results: &[CaseResponse],
+    plot_f: &[f64],
+    plot_r: &[Vec<Vec<Complex<f64>>>],
+) -> Result<String, JobError> {
+    let probe = &study.outputs[o];
+    let series: Vec<Series> = results
+        .iter()
+        .zip(plot_r)
+        .map(|(r, resp)| Series {
+            label: r.case.clone(),
+            points: plot_f
+                .iter()
+                .zip(resp)
+                .map(|(&f, h)| (f, h[o].norm()))
+                .collect(),
+        })
+        .collect();
+    // Mark each case's largest refined peak: more would crowd the plot.
+    let markers: Vec<Marker> = results
+        .iter()
+        .filter_map(|r| {
+            r.peaks[o]
+                .iter()
+                .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
+                .map(|p| Marker {
+                    x: p.frequency_hz,
+                    y: p.magnitude,
+                    label: format!("{} {} Hz", r.case, sig(p.frequency_hz, 3)),
+                })
+        })
+        .collect();
+    let title = format!(
+        "{}: {} transfer {}",
+        study.name,
+        probe.name,
+        probe.quantity.name()
+    );
+    let y_label = format!("|{}| per unit force, {unit}", probe.name);
+    Ok(render_line_plot(&LinePlot::frequency_response(
+        &title, &y_label, &series, &markers,
+    ))?)
+}
+
+/// Run the job on `grid` (the study's when `None`).
+pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
+    let frequencies = grid.unwrap_or(&study.grid).frequencies();
+    let results = responses(study, &frequencies)?;
+    let units: Vec<String> = study
+        .outputs
+        .iter()
+        .map(|p| response_unit(study.units, p))
+        .collect();
+    let (table, peaks, console) = tables(study, &frequencies, &results, &units);
     let mut out = Artifacts::default();
     out.file("frf.csv", table.to_csv());
     out.file("peaks.csv", peaks.to_csv());
@@ -162,48 +211,7 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
             .collect::<Result<_, _>>()?
     };
     for (o, probe) in study.outputs.iter().enumerate() {
-        let series: Vec<Series> = results
-            .iter()
-            .zip(&plot_r)
-            .map(|(r, resp)| Series {
-                label: r.case.clone(),
-                points: plot_f
-                    .iter()
-                    .zip(resp)
-                    .map(|(&f, h)| (f, h[o].norm()))
-                    .collect(),
-            })
-            .collect();
-        // Mark each case's largest refined peak: more would crowd the plot.
-        let markers: Vec<Marker> = results
-            .iter()
-            .filter_map(|r| {
-                r.peaks[o]
-                    .iter()
-                    .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
-                    .map(|p| Marker {
-                        x: p.frequency_hz,
-                        y: p.magnitude,
-                        label: format!("{} {} Hz", r.case, sig(p.frequency_hz, 3)),
-                    })
-            })
-            .collect();
-        let title = format!(
-            "{}: {} transfer {}",
-            study.name,
-            probe.name,
-            probe.quantity.name()
-        );
-        let y_label = format!("|{}| per unit force, {}", probe.name, units[o]);
-        let svg = render_line_plot(&LinePlot {
-            title: &title,
-            x_label: "frequency, Hz",
-            y_label: &y_label,
-            x_scale: Scale::Log,
-            y_scale: Scale::Log,
-            series: &series,
-            markers: &markers,
-        })?;
+        let svg = output_plot(study, o, &units[o], &results, &plot_f, &plot_r)?;
         out.file(format!("frf_{}.svg", probe.name), svg);
     }
     super::compare::add_overlays(study, &plot_f, &mut out)?;

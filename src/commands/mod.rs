@@ -1,10 +1,15 @@
 //! The CLI's jobs as library functions: each takes a validated study, runs the analyses and
-//! returns its files in memory ([`Artifacts`]). `main.rs` only parses arguments, calls one
+//! returns its files in memory ([`Artifacts`](crate::report::Artifacts)). `main.rs` only parses arguments, calls one
 //! of these, writes the artifacts and maps errors to exit codes.
+//!
+//! Layer: the top of the library, above [`crate::study`]; `main.rs` is the only caller. Each
+//! job is run → typed result → render: the run calls [`crate::analysis`] or
+//! [`crate::optimise`] on the study's inputs, the renderer builds [`crate::report`] tables and
+//! plots from the result and never calls back into a solver. Errors are one [`JobError`], a
+//! variant per cause, each with its exit code.
 
 mod comfort;
 mod compare;
-pub mod data_file;
 mod frf;
 mod identify;
 pub mod linearise;
@@ -41,22 +46,17 @@ pub enum JobError {
     /// An analysis could not produce a result (eigen-solver failure …): exit 3.
     #[error("{0}")]
     Analysis(String),
-    /// A data file is bad (missing column, NaN, uneven sampling …): exit 2.
+    /// A data file (record, damper characteristic) is bad: a missing column, a cell that is
+    /// not a finite number, uneven sampling …: exit 2.
     #[error(transparent)]
     Data(#[from] RecordError),
-    /// Command-line values that make no sense together: exit 2.
+    /// Command-line values that are out of range or make no sense together: exit 2.
     #[error("{0}")]
-    Input(String),
+    Argument(String),
     /// A time-domain run failed: exit 2 when the study cannot be integrated as written,
     /// 3 when the integrator gave up.
     #[error(transparent)]
     Transient(#[from] TransientError),
-    /// A data file (damper characteristic, record) is unusable: exit 2.
-    #[error(transparent)]
-    DataFile(#[from] data_file::DataFileError),
-    /// Command-line options that cannot be used together or are out of range: exit 2.
-    #[error("{0}")]
-    Argument(String),
     /// A plot could not be drawn: exit 1.
     #[error(transparent)]
     Plot(#[from] PlotError),
@@ -66,11 +66,7 @@ impl JobError {
     /// Process exit code (DESIGN.md: 2 bad input, 3 goal not reached).
     pub fn exit_code(&self) -> i32 {
         match self {
-            JobError::Study(_)
-            | JobError::Data(_)
-            | JobError::Input(_)
-            | JobError::DataFile(_)
-            | JobError::Argument(_) => 2,
+            JobError::Study(_) | JobError::Data(_) | JobError::Argument(_) => 2,
             JobError::Transient(TransientError::Integration(_)) => 3,
             JobError::Transient(_) => 2,
             JobError::Singular(_) | JobError::Analysis(_) => 3,

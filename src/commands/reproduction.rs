@@ -1,10 +1,14 @@
 //! The reproduction table: each seed (a thesis figure) beside the computed quantity it names,
 //! after the study's derived quantities are added to the known ones.
+//!
+//! Neighbours: uses `report::table`, `study`; used by `commands::linearise`, `commands::mounts`,
+//! `commands::summary`.
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
 use crate::report::table::{num, sig, Table};
-use crate::study::{Study, StudyError};
+use crate::study::{Seed, Study, StudyError};
 
 use super::JobError;
 
@@ -40,40 +44,53 @@ fn known(values: &BTreeMap<String, f64>) -> String {
         .join(", ")
 }
 
-/// reproduction.csv and its markdown form, for the seeds whose quantity is in `values`;
-/// `strict` makes an unknown quantity an error (a command that computes everything the study
-/// can name), otherwise such seeds are left to the command that computes them.
-pub fn reproduction(
+/// A seed beside the quantity it names: one row of reproduction.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReproductionRow {
+    /// The quantity's name.
+    pub quantity: String,
+    /// The printed (thesis) value.
+    pub seed: f64,
+    /// This tool's value.
+    pub computed: f64,
+    /// (computed − seed) / seed.
+    pub relative_difference: f64,
+    /// Why the two differ, where they do.
+    pub note: String,
+    /// Where the thesis prints it.
+    pub source: String,
+}
+
+/// The seeds whose quantity is in `values`; `strict` makes an unknown quantity an error (a
+/// command that computes everything the study can name), otherwise such seeds are left to
+/// the command that computes them.
+pub fn rows(
     study: &Study,
     values: &BTreeMap<String, f64>,
     strict: bool,
-) -> Result<(Table, Table), JobError> {
-    let mut csv = Table::new(&[
-        "quantity",
-        "seed",
-        "computed",
-        "relative_difference",
-        "note",
-        "source",
-    ]);
-    let mut md = Table::new(&[
-        "quantity",
-        "thesis",
-        "computed",
-        "difference",
-        "source",
-        "note",
-    ]);
-    for s in &study.seeds {
+) -> Result<Vec<ReproductionRow>, JobError> {
+    seed_rows(&study.path, &study.seeds, values, strict, "study")
+}
+
+/// [`rows`] for the seeds of any file (`what` names it in messages: study, plan).
+pub fn seed_rows(
+    path: &Path,
+    seeds: &[Seed],
+    values: &BTreeMap<String, f64>,
+    strict: bool,
+    what: &str,
+) -> Result<Vec<ReproductionRow>, JobError> {
+    let mut rows = Vec::new();
+    for s in seeds {
         let Some(&computed) = values.get(&s.quantity) else {
             if strict {
                 return Err(StudyError::Invalid {
-                    path: study.path.clone(),
+                    path: path.to_path_buf(),
                     line: s.location.0,
                     column: s.location.1,
                     key: "seeds.quantity".into(),
                     message: format!(
-                        "unknown quantity `{}`; this study computes {}",
+                        "unknown quantity `{}`; this {what} computes {}",
                         s.quantity,
                         known(values)
                     ),
@@ -82,23 +99,92 @@ pub fn reproduction(
             }
             continue;
         };
-        let rel = (computed - s.value) / s.value;
+        rows.push(ReproductionRow {
+            quantity: s.quantity.clone(),
+            seed: s.value,
+            computed,
+            relative_difference: (computed - s.value) / s.value,
+            note: s.note.clone(),
+            source: s.source.clone(),
+        });
+    }
+    Ok(rows)
+}
+
+/// reproduction.csv's columns (DESIGN.md's output contract; `source` follows).
+const COLUMNS: [&str; 6] = [
+    "quantity",
+    "seed",
+    "computed",
+    "relative_difference",
+    "note",
+    "source",
+];
+
+/// reproduction.csv.
+pub fn csv_table(rows: &[ReproductionRow]) -> Table {
+    let mut csv = Table::new(&COLUMNS);
+    for r in rows {
         csv.push(vec![
-            s.quantity.clone(),
-            num(s.value),
-            num(computed),
-            num(rel),
-            s.note.clone(),
-            s.source.clone(),
-        ]);
-        md.push(vec![
-            format!("`{}`", s.quantity),
-            num(s.value),
-            sig(computed, 4),
-            format!("{:+.1}%", rel * 100.0),
-            s.source.clone(),
-            s.note.clone(),
+            r.quantity.clone(),
+            num(r.seed),
+            num(r.computed),
+            num(r.relative_difference),
+            r.note.clone(),
+            r.source.clone(),
         ]);
     }
-    Ok((csv, md))
+    csv
+}
+
+/// The percentage difference as the reports print it.
+fn percent(r: &ReproductionRow) -> String {
+    format!("{:+.1}%", r.relative_difference * 100.0)
+}
+
+/// The report's table.
+pub fn markdown_table(rows: &[ReproductionRow]) -> Table {
+    let mut md = Table::new(&[
+        "quantity",
+        "thesis",
+        "computed",
+        "difference",
+        "source",
+        "note",
+    ]);
+    for r in rows {
+        md.push(vec![
+            format!("`{}`", r.quantity),
+            num(r.seed),
+            sig(r.computed, 4),
+            percent(r),
+            r.source.clone(),
+            r.note.clone(),
+        ]);
+    }
+    md
+}
+
+/// The console's table.
+pub fn console_table(rows: &[ReproductionRow]) -> Table {
+    let mut t = Table::new(&["quantity", "thesis", "computed", "difference"]);
+    for r in rows {
+        t.push(vec![
+            r.quantity.clone(),
+            num(r.seed),
+            sig(r.computed, 4),
+            percent(r),
+        ]);
+    }
+    t
+}
+
+/// reproduction.csv and its markdown form (see [`rows`]).
+pub fn reproduction(
+    study: &Study,
+    values: &BTreeMap<String, f64>,
+    strict: bool,
+) -> Result<(Table, Table), JobError> {
+    let rows = rows(study, values, strict)?;
+    Ok((csv_table(&rows), markdown_table(&rows)))
 }

@@ -3,6 +3,9 @@
 //! A [`Network`] is what a study describes (bodies, connectors, damping cases); a [`Model`]
 //! is its assembled matrix form with named DOFs. Analyses take a `Model`; the optimiser
 //! changes a `Network` and re-assembles.
+//!
+//! Layer: above the ground ([`crate::units`], [`crate::linalg`]); everything else builds on
+//! it, and it imports none of them.
 
 pub mod assembly;
 pub mod check;
@@ -18,4 +21,4 @@ pub use network::{
     Attachment, Body, BodyKind, Connector, DampingCase, FlexibleBody, LowFrequencyRate, Network,
     RateSchedule,
 };
-pub use probe::{Load, Probe, ProbeTarget, Quantity};
+pub use probe::{response_unit, Load, Probe, ProbeTarget, Quantity};

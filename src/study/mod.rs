@@ -4,6 +4,70 @@
 //! every key is checked (unknown keys, types, ranges, names that must refer to something)
 //! before anything is computed or written, and each error names the file, line:column, key
 //! and what was expected.
+//!
+//! This is the only layer that knows TOML. It builds the inputs of the layers below — the
+//! [`crate::model`] network, cases, load and outputs, the [`crate::analysis`] estimates, the
+//! [`crate::optimise`] problem — and `commands` above it runs the jobs on a
+//! [`Study`]. Parsing is `schema` (serde), checking the `validate*` files on one
+//! `validator`; errors are [`StudyError`], located by `error`'s `Locator`.
+//!
+//! ```
+//! use std::path::Path;
+//! use shake::study::Study;
+//!
+//! let src = r#"
+//! [study]
+//! name = "Quarter car"
+//! units = "imperial"
+//!
+//! [[bodies]]
+//! name = "sprung"
+//! kind = "point"
+//! mass = 1.33
+//!
+//! [[bodies]]
+//! name = "unsprung"
+//! kind = "point"
+//! mass = 0.133
+//!
+//! [[connectors]]
+//! name = "suspension"
+//! from = "sprung"
+//! to = "unsprung"
+//! stiffness = 100
+//! damping = 10
+//!
+//! [[connectors]]
+//! name = "tyre"
+//! from = "unsprung"
+//! to = "ground"
+//! stiffness = 1000
+//!
+//! [excitation]
+//! force = 500
+//! body = "unsprung"
+//!
+//! [[outputs]]
+//! name = "body_acceleration"
+//! body = "sprung"
+//! "#;
+//! let study = Study::from_str(Path::new("inline.toml"), src)?;
+//! assert_eq!(study.network.connectors.len(), 2);
+//! assert_eq!(study.cases.len(), 1); // the network's own rates
+//! assert_eq!(study.outputs[0].name, "body_acceleration");
+//!
+//! // A wrong name is located: file, line:column, key, what was expected.
+//! let bad = src.replace("to = \"ground\"", "to = \"road\"");
+//! let err = Study::from_str(Path::new("inline.toml"), &bad).unwrap_err().to_string();
+//! assert!(err.starts_with("inline.toml:"), "{err}");
+//! assert!(err.contains("road"), "{err}");
+//! # Ok::<(), shake::study::StudyError>(())
+//! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands`, `commands::compare`,
+//! `commands::frf`, `commands::identify`, `commands::linearise`, `commands::linearise::plan`,
+//! `commands::mounts`, `commands::reproduction`, `commands::shake_summary`, `commands::simulate`,
+//! `commands::summary`, `commandses`, `optimise::design`, `optimise::evaluate`.
 
 mod error;
 pub mod grid;
@@ -13,7 +77,14 @@ mod schema_shake;
 mod shake_sections;
 mod simulation;
 mod validate;
+mod validate_bodies;
+mod validate_estimates;
+mod validate_network;
 mod validate_shake;
+mod validator;
+
+#[cfg(test)]
+mod frf_paths_test;
 
 use std::path::{Path, PathBuf};
 
@@ -26,6 +97,8 @@ pub use shake_sections::{
     Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };
 
+use crate::analysis::transient::{simulate, time_domain_case, TransientError, TransientRecord};
+use crate::model::nonlinear::Simulation;
 use crate::model::{check_restrained, DampingCase, Load, Model, Network, Probe};
 use crate::units::UnitSystem;
 
@@ -86,7 +159,7 @@ pub struct Study {
     /// A rigid-body study of the same car (`[study] rigid_counterpart`), for comparisons.
     pub rigid_counterpart: Option<Box<Study>>,
     /// The `[simulation]` section, for `optimise simulate`.
-    pub simulation: Option<crate::model::nonlinear::Simulation>,
+    pub simulation: Option<Simulation>,
 }
 
 impl Study {
@@ -123,8 +196,35 @@ impl Study {
         Model::assemble(&self.network)
     }
 
+    /// The time-domain run of this study's model under `sim` (its case as a time-domain run
+    /// takes it, see [`time_domain_case`]): the one call the CLI, the tests and the benches
+    /// share.
+    pub fn simulate(&self, sim: &Simulation) -> Result<TransientRecord, TransientError> {
+        let case = time_domain_case(&self.cases[sim.case]);
+        simulate(
+            &self.model(),
+            &self.network,
+            &case,
+            &self.load,
+            &self.outputs,
+            sim,
+            self.units,
+        )
+    }
+
     /// Index of a case by name.
     pub fn case_index(&self, name: &str) -> Option<usize> {
         self.cases.iter().position(|c| c.name == name)
+    }
+
+    /// Index of a case named on the command line (`--case`), or the message that lists the
+    /// cases (`Locator::case` does the same for names in the file).
+    pub fn case_named(&self, name: &str) -> Result<usize, String> {
+        self.case_index(name).ok_or_else(|| {
+            format!(
+                "--case: unknown case `{name}`; the cases are {}",
+                error::list(self.cases.iter().map(|c| c.name.as_str()))
+            )
+        })
     }
 }

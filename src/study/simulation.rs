@@ -2,6 +2,9 @@
 //! keys). Frequency-domain jobs ignore it. Data files it names (damper curves, force
 //! histories, road profiles) are read relative to the study's folder and checked here, so a
 //! bad file fails at load time with its own row and column.
+//!
+//! Neighbours: uses `analysis::road`, `model`, `model::nonlinear`, `record`, `study::error`,
+//! `units`; used by `study::schema`, `study::validate`.
 
 use std::collections::HashSet;
 use std::path::Path;
@@ -9,8 +12,7 @@ use std::path::Path;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::error::{Locator, StudyError};
-use super::validate::GROUND;
+use super::error::{Locator, StudyError, GROUND};
 use crate::analysis::road::CLASSES;
 use crate::model::nonlinear::{
     default_friction_velocity, ConnectorLaw, DamperCurve, Friction, History, ModifiedStep,
@@ -141,26 +143,7 @@ impl Context<'_> {
 
     pub fn run(&self, spec: &SimulationSpec) -> Result<Simulation> {
         let case = match &spec.case {
-            Some(c) => self
-                .cases
-                .iter()
-                .position(|k| &k.name == c.get_ref())
-                .map_or_else(
-                    || {
-                        let names: Vec<String> =
-                            self.cases.iter().map(|k| format!("`{}`", k.name)).collect();
-                        self.err(
-                            c.span(),
-                            "simulation.case",
-                            format!(
-                                "unknown case `{}`; the cases are {}",
-                                c.get_ref(),
-                                names.join(", ")
-                            ),
-                        )
-                    },
-                    Ok,
-                )?,
+            Some(c) => self.loc.case(self.cases, c, "simulation.case")?,
             None => 0,
         };
         let duration = match &spec.duration {
@@ -196,40 +179,22 @@ impl Context<'_> {
             }
             None => 1e-8,
         };
-        let input = match (&spec.drop, &spec.force_history, &spec.road) {
-            (Some(d), None, None) => {
-                let d = d.get_ref();
-                let start = *d.start.get_ref();
-                if !start.is_finite() || start < 0.0 {
-                    return self.err(
-                        d.start.span(),
-                        "simulation.drop.start",
-                        format!("expected a time ≥ 0 in s, found {start}"),
-                    );
-                }
-                TransientInput::Drop(ModifiedStep {
-                    start,
-                    rise_time: self.positive(
-                        &d.rise_time,
-                        "simulation.drop.rise_time",
-                        "rise time in s",
-                    )?,
-                    level: {
-                        let l = *d.level.get_ref();
-                        if !l.is_finite() || l == 0.0 {
-                            return self.err(
-                                d.level.span(),
-                                "simulation.drop.level",
-                                format!(
-                                    "expected a non-zero finite force in {}, found {l}",
-                                    self.units.force()
-                                ),
-                            );
-                        }
-                        l
-                    },
-                })
-            }
+        let input = self.input(spec)?;
+        let laws = self.laws(spec)?;
+        Ok(Simulation {
+            case,
+            duration,
+            sample_rate_hz,
+            input,
+            laws,
+            relative_tolerance,
+        })
+    }
+
+    /// The one input of `[simulation]`: a drop, a force history or a road.
+    fn input(&self, spec: &SimulationSpec) -> Result<TransientInput> {
+        Ok(match (&spec.drop, &spec.force_history, &spec.road) {
+            (Some(d), None, None) => TransientInput::Drop(self.drop_input(d.get_ref())?),
             (None, Some(f), None) => {
                 let f = f.get_ref();
                 let t = f.time_column.as_deref().unwrap_or("time");
@@ -258,7 +223,45 @@ impl Context<'_> {
                     "give exactly one input: [simulation.drop], [simulation.force_history] or [simulation.road]",
                 );
             }
-        };
+        })
+    }
+
+    /// `[simulation.drop]`: the modified step of §4.1.2.1.
+    fn drop_input(&self, d: &DropSpec) -> Result<ModifiedStep> {
+        let start = *d.start.get_ref();
+        if !start.is_finite() || start < 0.0 {
+            return self.err(
+                d.start.span(),
+                "simulation.drop.start",
+                format!("expected a time ≥ 0 in s, found {start}"),
+            );
+        }
+        Ok(ModifiedStep {
+            start,
+            rise_time: self.positive(
+                &d.rise_time,
+                "simulation.drop.rise_time",
+                "rise time in s",
+            )?,
+            level: {
+                let l = *d.level.get_ref();
+                if !l.is_finite() || l == 0.0 {
+                    return self.err(
+                        d.level.span(),
+                        "simulation.drop.level",
+                        format!(
+                            "expected a non-zero finite force in {}, found {l}",
+                            self.units.force()
+                        ),
+                    );
+                }
+                l
+            },
+        })
+    }
+
+    /// `[[simulation.connectors]]`: the nonlinear laws, one per connector at most.
+    fn laws(&self, spec: &SimulationSpec) -> Result<Vec<ConnectorLaw>> {
         let mut laws = Vec::new();
         let mut seen = HashSet::new();
         for (i, l) in spec.connectors.iter().enumerate() {
@@ -275,54 +278,8 @@ impl Context<'_> {
             if l.lift_off {
                 self.to_ground(&l.name, &format!("{key}.lift_off"))?;
             }
-            let curve = match &l.damping_curve {
-                Some(file) => {
-                    let cols =
-                        read_columns(&self.data_path(file), &["velocity", "bump", "rebound"], 2)?;
-                    cols.ascending(0)?;
-                    let c = DamperCurve::new(
-                        cols.values[0].clone(),
-                        cols.values[1].clone(),
-                        cols.values[2].clone(),
-                    )
-                    .map_err(|m| {
-                        self.loc.invalid(
-                            file.span(),
-                            &format!("{key}.damping_curve"),
-                            format!("{}: {m}", file.get_ref()),
-                        )
-                    })?;
-                    Some(c)
-                }
-                None => None,
-            };
-            let friction = match &l.friction {
-                Some(f) => Some(Friction {
-                    force: self.positive(
-                        f,
-                        &format!("{key}.friction"),
-                        &format!("friction force in {}", self.units.force()),
-                    )?,
-                    velocity: match &l.friction_velocity {
-                        Some(v) => self.positive(
-                            v,
-                            &format!("{key}.friction_velocity"),
-                            "smoothing velocity",
-                        )?,
-                        None => default_friction_velocity(self.units),
-                    },
-                }),
-                None => {
-                    if let Some(v) = &l.friction_velocity {
-                        return self.err(
-                            v.span(),
-                            &format!("{key}.friction_velocity"),
-                            "friction_velocity without friction",
-                        );
-                    }
-                    None
-                }
-            };
+            let curve = self.damping_curve(l, &key)?;
+            let friction = self.friction(l, &key)?;
             let speed_damping = match &l.speed_damping {
                 Some(sd) => Some(self.speed_table(sd, &format!("{key}.speed_damping"))?),
                 None => None,
@@ -342,13 +299,60 @@ impl Context<'_> {
                 speed_damping,
             });
         }
-        Ok(Simulation {
-            case,
-            duration,
-            sample_rate_hz,
-            input,
-            laws,
-            relative_tolerance,
+        Ok(laws)
+    }
+
+    /// A connector's `damping_curve`: a velocity, bump, rebound CSV.
+    fn damping_curve(&self, l: &LawSpec, key: &str) -> Result<Option<DamperCurve>> {
+        Ok(match &l.damping_curve {
+            Some(file) => {
+                let cols =
+                    read_columns(&self.data_path(file), &["velocity", "bump", "rebound"], 2)?;
+                cols.ascending(0)?;
+                let c = DamperCurve::new(
+                    cols.values[0].clone(),
+                    cols.values[1].clone(),
+                    cols.values[2].clone(),
+                )
+                .map_err(|m| {
+                    self.loc.invalid(
+                        file.span(),
+                        &format!("{key}.damping_curve"),
+                        format!("{}: {m}", file.get_ref()),
+                    )
+                })?;
+                Some(c)
+            }
+            None => None,
+        })
+    }
+
+    /// A connector's Coulomb `friction` (and its smoothing velocity).
+    fn friction(&self, l: &LawSpec, key: &str) -> Result<Option<Friction>> {
+        Ok(match &l.friction {
+            Some(f) => Some(Friction {
+                force: self.positive(
+                    f,
+                    &format!("{key}.friction"),
+                    &format!("friction force in {}", self.units.force()),
+                )?,
+                velocity: match &l.friction_velocity {
+                    Some(v) => {
+                        self.positive(v, &format!("{key}.friction_velocity"), "smoothing velocity")?
+                    }
+                    None => default_friction_velocity(self.units),
+                },
+            }),
+            None => {
+                if let Some(v) = &l.friction_velocity {
+                    return self.err(
+                        v.span(),
+                        &format!("{key}.friction_velocity"),
+                        "friction_velocity without friction",
+                    );
+                }
+                None
+            }
         })
     }
 
@@ -408,7 +412,18 @@ impl Context<'_> {
                 )
             }
         };
-        let surface = match (&r.iso8608_class, &r.profile_file) {
+        let surface = self.surface(spec)?;
+        Ok(RoadInput {
+            wheels,
+            speed,
+            surface,
+        })
+    }
+
+    /// The road's surface: an ISO 8608 class (and seed) or a profile file.
+    fn surface(&self, spec: &Spanned<RoadSpec>) -> Result<RoadSurface> {
+        let r = spec.get_ref();
+        Ok(match (&r.iso8608_class, &r.profile_file) {
             (Some(c), None) => {
                 let letter = c.get_ref().trim().to_ascii_uppercase();
                 let Some(class) = CLASSES
@@ -456,11 +471,6 @@ impl Context<'_> {
                     "give the surface as `iso8608_class` or `profile_file` (one of them)",
                 )
             }
-        };
-        Ok(RoadInput {
-            wheels,
-            speed,
-            surface,
         })
     }
 

@@ -2,6 +2,8 @@
 //! uses Simpson's rule; Simpson's 1/3 rule needs an even number of equal intervals, so a table
 //! with an odd number of equal intervals gets the 3/8 rule on its last three (as
 //! `scipy.integrate.simpson` does), and unequal spacing falls back to the trapezoid rule.
+//!
+//! Neighbours: uses nothing else in the crate.
 
 use std::fmt;
 
@@ -45,7 +47,7 @@ impl fmt::Display for RulesUsed {
 /// that are not exact in binary.
 const EQUAL_SPACING: f64 = 1e-9;
 
-/// Area under (x, y) from x[0] to x[last] (x strictly increasing, at least two points), and
+/// Area under (x, y) from `x[0]` to `x[last]` (x strictly increasing, at least two points), and
 /// the rules used.
 pub fn area_under(x: &[f64], y: &[f64]) -> (f64, RulesUsed) {
     let n = x.len() - 1;

@@ -23,6 +23,9 @@
 //! assert!((thesis_area_rate(&d, 20.0).unwrap().rate - 20.0).abs() < 1e-12);
 //! assert!((harmonic_rate(&d, 15.0).unwrap() - 20.0).abs() < 1e-12);
 //! ```
+//!
+//! Neighbours: uses nothing else in the crate; used by `commands::linearise`,
+//! `commands::linearise::options`, `commands::linearise::plan`.
 
 mod area;
 mod curve;
@@ -92,7 +95,7 @@ pub fn thesis_area_rate(curve: &DamperCurve, k: f64) -> Result<AreaRate, Outside
 /// E = (2V/ω)∫₀^{π/2} [F_E + F_C](V cos θ) cos θ dθ. A linear damper c dissipates πcV²/ω, so
 ///
 /// c_eq = (2/(πV)) ∫₀^{π/2} [F_E + F_C](V cos θ) cos θ dθ
-///      = (2/(πV²)) ∫₀^V [F_E + F_C](u) u/√(V² − u²) du,
+///      = (2/(πV²)) ∫₀^V \[F_E + F_C\](u) u/√(V² − u²) du,
 ///
 /// independent of ω. With F_E + F_C = a + b·u linear on each table interval the integral is
 /// closed-form: ∫u/√(V²−u²) du = −√(V²−u²) and ∫u²/√(V²−u²) du = (V²/2)·asin(u/V) −
