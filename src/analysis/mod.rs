@@ -5,6 +5,7 @@
 
 pub mod comfort;
 pub mod decoupled;
+pub mod den_hartog;
 pub mod frf;
 pub mod identify;
 pub mod integrate;

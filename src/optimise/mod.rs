@@ -16,6 +16,7 @@
 pub mod derivative_free;
 pub mod design;
 pub mod evaluate;
+pub mod problem;
 pub mod sensitivity;
 pub mod sqp;
 pub mod sweep;

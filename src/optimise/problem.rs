@@ -1,0 +1,259 @@
+//! The optimisation problem as validated types: design variables and what they drive, the
+//! objective and constraint measures, solver settings, carpet and Pareto requests.
+//!
+//! Built by the study layer (`crate::study`, which reads them from TOML and checks every name
+//! and range) and consumed by [`super::design`], [`super::evaluate`] and the solvers. Nothing
+//! here knows the file format: indices refer to the [`super::Baseline`]'s network, cases,
+//! outputs and decoupled estimates.
+
+use crate::analysis::comfort::weighting::Weighting;
+use crate::model::Probe;
+
+/// A model parameter addressed by path (`bodies.engine.mass`, `connectors.front_tyre.stiffness`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParameterPath {
+    /// A body's mass.
+    BodyMass(usize),
+    /// A rigid body's pitch inertia.
+    BodyInertia(usize),
+    /// A connector's spring rate.
+    Stiffness(usize),
+    /// A connector's hysteretic loss factor.
+    LossFactor(usize),
+    /// A connector's `from` station.
+    FromStation(usize),
+    /// A connector's `to` station.
+    ToStation(usize),
+}
+
+/// What a design variable drives.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// Multiplies the spring rates of these connectors (k1, k2 together: one scale).
+    StiffnessScale(Vec<usize>),
+    /// Sets the viscous rate of each of these connectors (constant with frequency).
+    Damping(Vec<usize>),
+    /// Adds to the design case's rates of these connectors (hydraulic v_h on inherent v_i).
+    AddedDamping(Vec<usize>),
+    /// Sets the damping factor η of a decoupled estimate (eqs 3.4(1)–(7)) by scaling the
+    /// listed connectors' rate schedules, the estimate's other rates kept.
+    DampingFactor {
+        /// Index into the baseline's decoupled estimates ([`super::Baseline::decoupled`]).
+        estimate: usize,
+        /// Connectors whose rates are scaled.
+        connectors: Vec<usize>,
+    },
+    /// Any model parameter.
+    Path(ParameterPath),
+}
+
+/// One design variable.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    /// Name (column in optimum.csv, carpet.csv, pareto.csv).
+    pub name: String,
+    /// What it drives.
+    pub target: Target,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// Start value (the baseline design unless given).
+    pub start: Option<f64>,
+    /// Optimise in log scale.
+    pub log: bool,
+    /// Values for the grid search (the thesis's procedure).
+    pub values: Option<Vec<f64>>,
+    /// The value of the thesis's as-built design, where the design case alone does not give it.
+    pub as_built: Option<f64>,
+    /// Unit text for reports.
+    pub unit: String,
+}
+
+/// Peak or RMS of |H| over a band.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MeasureKind {
+    /// Refined maximum over the band (band edges included).
+    Peak,
+    /// √(1/(f2 − f1) ∫ |H|² df).
+    Rms,
+    /// ISO 2631-1 frequency-weighted r.m.s. of an acceleration output on an ISO 8608 road:
+    /// √∫ |W(f)·H_road(f)|² S_road(f) df over the band.
+    WeightedRms,
+}
+
+/// An ISO 8608 road input: the same profile under each tyre, delayed by its distance behind
+/// the first over the speed; each tyre feeds the road into its axle through (k + iωc).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoadInput {
+    /// Road class index, 0 = A … 7 = H.
+    pub class: usize,
+    /// Gd(n0) in study length units³ (16·10⁻⁶ m³ × 4^class).
+    pub gd_n0: f64,
+    /// n0 = 0.1 cycles/m in cycles per study length unit.
+    pub n0: f64,
+    /// Speed, study length units per second.
+    pub speed: f64,
+    /// (tyre connector, delay in s) per tyre.
+    pub tyres: Vec<(usize, f64)>,
+}
+
+/// A scalar measure of one output's response.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measure {
+    /// Output index into the baseline's outputs ([`super::Baseline::outputs`]).
+    pub output: usize,
+    /// Peak or RMS.
+    pub kind: MeasureKind,
+    /// Band, Hz.
+    pub band_hz: (f64, f64),
+    /// Divide by the static (0 Hz) response: the dynamic magnification z/z_static of A.4(3).
+    pub normalise_static: bool,
+    /// ISO 2631-1 weighting of a weighted r.m.s.
+    pub weighting: Weighting,
+    /// The road of a weighted r.m.s.
+    pub road: Option<RoadInput>,
+}
+
+/// The objective: a measure under one damping case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Objective {
+    /// What to minimise.
+    pub measure: Measure,
+    /// The design case (index into [`super::Baseline::cases`]): every response is evaluated in it.
+    pub case: usize,
+}
+
+/// What a constraint bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ConstraintKind {
+    /// Peak amplitude (response per unit force × force amplitude × factor) ≤ limit over a band:
+    /// engine travel across a mount, wheel displacement, dynamic tyre load.
+    Response {
+        /// The response measured (built from connectors or an output).
+        probe: Probe,
+        /// Multiplier on the displacement amplitude (k for a spring force, 1 otherwise).
+        factor: f64,
+        /// Band, Hz.
+        band_hz: (f64, f64),
+        /// Upper limit.
+        limit: f64,
+    },
+    /// min ≤ η(estimate) ≤ max.
+    DampingFactor {
+        /// Index into the baseline's decoupled estimates ([`super::Baseline::decoupled`]).
+        estimate: usize,
+        /// Lower limit, if any.
+        min: Option<f64>,
+        /// Upper limit, if any.
+        max: Option<f64>,
+    },
+    /// f(estimate) ≤ ratio × idle frequency (Engles, §1.1: engine bounce < .7 × idle).
+    Isolation {
+        /// Index into the baseline's decoupled estimates ([`super::Baseline::decoupled`]).
+        estimate: usize,
+        /// Idle-speed excitation frequency, Hz.
+        idle_hz: f64,
+        /// Ratio (0.7 after Engles).
+        ratio: f64,
+    },
+}
+
+/// A named constraint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Constraint {
+    /// Name (columns of carpet.csv, rows of optimum.csv).
+    pub name: String,
+    /// What it bounds.
+    pub kind: ConstraintKind,
+}
+
+/// The solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Sequential linear programming on the epigraph (minimax) form, clarabel subproblems.
+    Sqp,
+    /// argmin's Nelder–Mead on a penalised objective.
+    NelderMead,
+    /// argmin's particle swarm on a penalised objective.
+    ParticleSwarm,
+    /// Every combination of the variables' listed values.
+    Grid,
+}
+
+impl Algorithm {
+    /// Name as written in a study.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Sqp => "sqp",
+            Algorithm::NelderMead => "nelder-mead",
+            Algorithm::ParticleSwarm => "particle-swarm",
+            Algorithm::Grid => "grid",
+        }
+    }
+
+    /// The algorithm a study names (`sqp`, `nelder-mead`, `particle-swarm`, `grid`).
+    pub fn from_name(s: &str) -> Option<Algorithm> {
+        Some(match s {
+            "sqp" => Algorithm::Sqp,
+            "nelder-mead" => Algorithm::NelderMead,
+            "particle-swarm" => Algorithm::ParticleSwarm,
+            "grid" => Algorithm::Grid,
+            _ => return None,
+        })
+    }
+}
+
+/// Solver settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Method {
+    /// Main solver.
+    pub algorithm: Algorithm,
+    /// Convergence tolerance (trust-region radius / simplex spread, normalised variables).
+    pub tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+    /// Seed for the particle swarm.
+    pub seed: u64,
+    /// Solvers run as cross-checks beside the main one.
+    pub cross_checks: Vec<Algorithm>,
+}
+
+/// A carpet plot over two variables.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Carpet {
+    /// Variable on x.
+    pub x: usize,
+    /// Variable on y.
+    pub y: usize,
+    /// Points per axis.
+    pub resolution: usize,
+}
+
+/// A comfort/safety trade-off.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pareto {
+    /// Comfort measure (body acceleration).
+    pub comfort: Measure,
+    /// Safety measure (wheel displacement / load).
+    pub safety: Measure,
+    /// Samples per variable.
+    pub points: usize,
+}
+
+/// A validated optimisation problem: what to vary, what to minimise, what to respect, and how.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// Design variables.
+    pub variables: Vec<Variable>,
+    /// Objective.
+    pub objective: Objective,
+    /// Constraints.
+    pub constraints: Vec<Constraint>,
+    /// Solver settings.
+    pub method: Method,
+    /// Carpet, if asked for.
+    pub carpet: Option<Carpet>,
+    /// Pareto front, if asked for.
+    pub pareto: Option<Pareto>,
+}

@@ -1,0 +1,127 @@
+//! The optimisation sections of a study: `[[variables]]`, `[objective]`, `[[constraints]]`,
+//! `[method]`, `[carpet]`, `[pareto]`, `[[derived]]`, `[den_hartog]`. As written in
+//! [`schema`] (serde, spans); validated in `validate`, `measure` and [`derived`] into the
+//! problem types of [`crate::optimise::problem`] (re-exported here), which know nothing of TOML.
+
+mod derived;
+mod measure;
+pub(crate) mod schema;
+mod validate;
+
+use std::ops::Range;
+
+use toml::Spanned;
+
+use super::error::{Locator, StudyError};
+use super::grid::check_band;
+use crate::analysis::decoupled::DecoupledEstimate;
+use crate::model::{Network, Probe};
+
+pub use crate::analysis::den_hartog::DenHartog;
+pub use crate::optimise::problem::*;
+pub use derived::{Derived, DerivedOp, Operand};
+pub(crate) use schema::{
+    CarpetSpec, ConstraintSpec, DenHartogSpec, DerivedSpec, MethodSpec, ObjectiveSpec, ParetoSpec,
+    RawOptimisation, VariableSpec,
+};
+
+/// The study's optimisation problem (the name the study layer has always used).
+pub type Optimisation = Problem;
+
+type Result<T> = std::result::Result<T, StudyError>;
+
+pub(in crate::study) struct Context<'a> {
+    pub loc: &'a Locator<'a>,
+    pub units: crate::units::UnitSystem,
+    pub network: &'a Network,
+    pub outputs: &'a [Probe],
+    pub cases: &'a [crate::model::DampingCase],
+    pub decoupled: &'a [DecoupledEstimate],
+    pub summary_case: usize,
+}
+
+pub(super) fn span<T>(s: &Spanned<T>) -> Range<usize> {
+    s.span()
+}
+
+impl Context<'_> {
+    pub(super) fn err<T>(&self, at: Range<usize>, key: &str, msg: impl Into<String>) -> Result<T> {
+        Err(self.loc.invalid(at, key, msg))
+    }
+
+    pub(super) fn connector(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+        self.loc.connector(self.network, name, key)
+    }
+
+    pub(super) fn connectors(
+        &self,
+        names: &[Spanned<String>],
+        at: Range<usize>,
+        key: &str,
+    ) -> Result<Vec<usize>> {
+        if names.is_empty() {
+            return self.err(at, key, "list at least one connector in `connectors`");
+        }
+        names.iter().map(|n| self.connector(n, key)).collect()
+    }
+
+    pub(super) fn estimate(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+        self.decoupled
+            .iter()
+            .position(|d| &d.name == name.get_ref())
+            .map_or_else(
+                || {
+                    let known: Vec<String> = self
+                        .decoupled
+                        .iter()
+                        .map(|d| format!("`{}`", d.name))
+                        .collect();
+                    self.err(
+                        span(name),
+                        key,
+                        format!(
+                            "unknown estimate `{}`; the [[decoupled]] estimates are {}",
+                            name.get_ref(),
+                            if known.is_empty() {
+                                "(none)".to_string()
+                            } else {
+                                known.join(", ")
+                            }
+                        ),
+                    )
+                },
+                Ok,
+            )
+    }
+
+    pub(super) fn output(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+        self.outputs
+            .iter()
+            .position(|o| &o.name == name.get_ref())
+            .map_or_else(
+                || {
+                    let known: Vec<String> = self
+                        .outputs
+                        .iter()
+                        .map(|o| format!("`{}`", o.name))
+                        .collect();
+                    self.err(
+                        span(name),
+                        key,
+                        format!(
+                            "unknown output `{}`; the outputs are {}",
+                            name.get_ref(),
+                            known.join(", ")
+                        ),
+                    )
+                },
+                Ok,
+            )
+    }
+
+    pub(super) fn band(&self, b: &Spanned<[f64; 2]>, key: &str) -> Result<(f64, f64)> {
+        let [lo, hi] = *b.get_ref();
+        check_band(lo, hi).or_else(|m| self.err(span(b), key, m))?;
+        Ok((lo, hi))
+    }
+}

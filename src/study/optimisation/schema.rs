@@ -1,0 +1,128 @@
+//! The optimisation sections as written: serde structs with the file's spans, read by
+//! `super::validate` (and `super::measure`, `super::derived`) into the problem types of
+//! [`crate::optimise::problem`]. Nothing here is checked beyond its TOML type.
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use super::derived::Operand;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct VariableSpec {
+    pub(crate) name: Spanned<String>,
+    pub(crate) target: Spanned<String>,
+    #[serde(default)]
+    pub(crate) connectors: Vec<Spanned<String>>,
+    pub(crate) estimate: Option<Spanned<String>>,
+    pub(crate) path: Option<Spanned<String>>,
+    pub(crate) lower: Spanned<f64>,
+    pub(crate) upper: Spanned<f64>,
+    pub(crate) start: Option<Spanned<f64>>,
+    pub(crate) scale: Option<Spanned<String>>,
+    pub(crate) values: Option<Spanned<Vec<f64>>>,
+    pub(crate) as_built: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub(crate) unit: String,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MeasureSpec {
+    pub(crate) output: Option<Spanned<String>>,
+    pub(crate) measure: Option<Spanned<String>>,
+    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    #[serde(default)]
+    pub(crate) normalise: Option<Spanned<String>>,
+    /// For `measure = "weighted_rms"`: ISO 2631-1 weighting, `wk` (default) or `wd`.
+    pub(crate) weighting: Option<Spanned<String>>,
+    /// For `measure = "weighted_rms"`: the ISO 8608 road the car drives over.
+    pub(crate) road: Option<RoadSpec>,
+    /// Only in `[objective]`: the design case.
+    pub(crate) case: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RoadSpec {
+    pub(crate) class: Spanned<String>,
+    pub(crate) speed_kmh: Option<Spanned<f64>>,
+    pub(crate) speed_mph: Option<Spanned<f64>>,
+    pub(crate) tyres: Spanned<Vec<Spanned<String>>>,
+    pub(crate) wheelbase: Option<Spanned<f64>>,
+}
+
+/// `[objective]`: a measure plus the design case.
+pub(crate) type ObjectiveSpec = MeasureSpec;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ConstraintSpec {
+    pub(crate) name: Spanned<String>,
+    pub(crate) kind: Spanned<String>,
+    #[serde(default)]
+    pub(crate) connectors: Vec<Spanned<String>>,
+    pub(crate) output: Option<Spanned<String>>,
+    pub(crate) estimate: Option<Spanned<String>>,
+    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    pub(crate) limit: Option<Spanned<f64>>,
+    pub(crate) min: Option<Spanned<f64>>,
+    pub(crate) max: Option<Spanned<f64>>,
+    pub(crate) idle_hz: Option<Spanned<f64>>,
+    pub(crate) ratio: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct MethodSpec {
+    pub(crate) algorithm: Option<Spanned<String>>,
+    pub(crate) tolerance: Option<Spanned<f64>>,
+    pub(crate) max_iterations: Option<Spanned<i64>>,
+    pub(crate) seed: Option<Spanned<i64>>,
+    #[serde(default)]
+    pub(crate) cross_checks: Vec<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct CarpetSpec {
+    pub(crate) x: Spanned<String>,
+    pub(crate) y: Spanned<String>,
+    pub(crate) resolution: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ParetoSpec {
+    pub(crate) comfort: MeasureSpec,
+    pub(crate) safety: MeasureSpec,
+    pub(crate) points: Option<Spanned<i64>>,
+}
+
+/// The optimisation part of the raw study file.
+#[derive(Debug, Default)]
+pub(crate) struct RawOptimisation<'a> {
+    pub(crate) variables: &'a [VariableSpec],
+    pub(crate) objective: Option<&'a ObjectiveSpec>,
+    pub(crate) constraints: &'a [ConstraintSpec],
+    pub(crate) method: Option<&'a MethodSpec>,
+    pub(crate) carpet: Option<&'a CarpetSpec>,
+    pub(crate) pareto: Option<&'a ParetoSpec>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DerivedSpec {
+    pub(crate) name: Spanned<String>,
+    pub(crate) op: Spanned<String>,
+    pub(crate) of: Spanned<Vec<Operand>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct DenHartogSpec {
+    pub(crate) main: Spanned<String>,
+    pub(crate) absorber: Spanned<String>,
+    pub(crate) main_spring: Spanned<String>,
+    pub(crate) absorber_spring: Spanned<String>,
+}

@@ -1,0 +1,469 @@
+//! Validation of the optimisation sections into a [`Problem`]: variables, constraints,
+//! method, carpet and Pareto, each error at the offending value's line:column.
+
+use std::collections::HashSet;
+
+use toml::Spanned;
+
+use super::schema::{ConstraintSpec, RawOptimisation, VariableSpec};
+use super::{span, Context, Result};
+use crate::model::Probe;
+use crate::optimise::problem::{
+    Algorithm, Carpet, Constraint, ConstraintKind, Method, Objective, Pareto, Problem, Target,
+    Variable,
+};
+
+impl Context<'_> {
+    fn variable(&self, v: &VariableSpec) -> Result<Variable> {
+        let key = format!("variables.{}", v.name.get_ref());
+        let at = span(&v.target);
+        let target = match v.target.get_ref().as_str() {
+            "stiffness_scale" => Target::StiffnessScale(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
+            "damping" => Target::Damping(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
+            "added_damping" => Target::AddedDamping(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
+            "damping_factor" => {
+                let Some(e) = &v.estimate else {
+                    return self.err(at, &key, "target \"damping_factor\" needs `estimate` (a [[decoupled]] name)");
+                };
+                let estimate = self.estimate(e, &format!("{key}.estimate"))?;
+                let connectors = self.connectors(&v.connectors, at, &format!("{key}.connectors"))?;
+                for (c, n) in connectors.iter().zip(&v.connectors) {
+                    if !self.decoupled[estimate].connectors.contains(c) {
+                        return self.err(span(n), &format!("{key}.connectors"), format!("`{}` is not one of estimate `{}`'s connectors", n.get_ref(), self.decoupled[estimate].name));
+                    }
+                }
+                Target::DampingFactor { estimate, connectors }
+            }
+            "path" => {
+                let Some(p) = &v.path else {
+                    return self.err(at, &key, "target \"path\" needs `path`");
+                };
+                Target::Path(self.path(p, &format!("{key}.path"))?)
+            }
+            other => {
+                return self.err(
+                    at,
+                    &format!("{key}.target"),
+                    format!("unknown target `{other}`: expected stiffness_scale, damping, added_damping, damping_factor or path"),
+                )
+            }
+        };
+        let lower = *v.lower.get_ref();
+        let upper = *v.upper.get_ref();
+        if !lower.is_finite() || !upper.is_finite() {
+            return self.err(
+                span(&v.lower),
+                &format!("{key}.lower"),
+                "bounds must be finite",
+            );
+        }
+        if lower >= upper {
+            return self.err(
+                span(&v.lower),
+                &format!("{key}.lower"),
+                format!("inverted bounds: lower {lower} is not below upper {upper}"),
+            );
+        }
+        let log = match v
+            .scale
+            .as_ref()
+            .map(|s| s.get_ref().as_str())
+            .unwrap_or("linear")
+        {
+            "linear" => false,
+            "log" => {
+                if lower <= 0.0 {
+                    return self.err(
+                        span(&v.lower),
+                        &format!("{key}.lower"),
+                        "a log-scale variable needs lower > 0",
+                    );
+                }
+                true
+            }
+            other => {
+                return self.err(
+                    v.scale.as_ref().map(span).unwrap_or(0..0),
+                    &format!("{key}.scale"),
+                    format!("unknown scale `{other}`: expected \"linear\" or \"log\""),
+                )
+            }
+        };
+        let start = match &v.start {
+            Some(s) => {
+                let x = *s.get_ref();
+                if !(lower..=upper).contains(&x) {
+                    return self.err(
+                        span(s),
+                        &format!("{key}.start"),
+                        format!("start {x} is outside the bounds [{lower}, {upper}]"),
+                    );
+                }
+                Some(x)
+            }
+            None => None,
+        };
+        let values = match &v.values {
+            Some(vals) => {
+                let list = vals.get_ref();
+                if list.is_empty() {
+                    return self.err(span(vals), &format!("{key}.values"), "empty list of values");
+                }
+                if let Some(x) = list.iter().find(|x| !(lower..=upper).contains(*x)) {
+                    return self.err(
+                        span(vals),
+                        &format!("{key}.values"),
+                        format!("value {x} is outside the bounds [{lower}, {upper}]"),
+                    );
+                }
+                Some(list.clone())
+            }
+            None => None,
+        };
+        let as_built = match &v.as_built {
+            Some(a) if a.get_ref().is_finite() => Some(*a.get_ref()),
+            Some(a) => {
+                return self.err(
+                    span(a),
+                    &format!("{key}.as_built"),
+                    "expected a finite number",
+                )
+            }
+            None => None,
+        };
+        Ok(Variable {
+            name: v.name.get_ref().clone(),
+            target,
+            lower,
+            upper,
+            start,
+            log,
+            values,
+            as_built,
+            unit: v.unit.clone(),
+        })
+    }
+
+    fn constraint(&self, c: &ConstraintSpec) -> Result<Vec<Constraint>> {
+        let name = c.name.get_ref().clone();
+        let key = format!("constraints.{name}");
+        let need = |v: &Option<Spanned<f64>>, field: &str| -> Result<f64> {
+            match v {
+                Some(x) if x.get_ref().is_finite() => Ok(*x.get_ref()),
+                Some(x) => self.err(
+                    span(x),
+                    &format!("{key}.{field}"),
+                    "expected a finite number",
+                ),
+                None => self.err(span(&c.kind), &key, format!("missing field `{field}`")),
+            }
+        };
+        let band = |c: &ConstraintSpec| -> Result<(f64, f64)> {
+            match &c.band_hz {
+                Some(b) => self.band(b, &format!("{key}.band_hz")),
+                None => self.err(span(&c.kind), &key, "missing field `band_hz`"),
+            }
+        };
+        let positive_limit = |c: &ConstraintSpec| -> Result<f64> {
+            let l = need(&c.limit, "limit")?;
+            if l <= 0.0 {
+                return self.err(
+                    c.limit.as_ref().map(span).unwrap_or(0..0),
+                    &format!("{key}.limit"),
+                    "the limit must be > 0",
+                );
+            }
+            Ok(l)
+        };
+        match c.kind.get_ref().as_str() {
+            "engine_travel" | "connector_deflection" | "tyre_load" => {
+                let connectors = self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
+                let band_hz = band(c)?;
+                let limit = positive_limit(c)?;
+                let force = c.kind.get_ref() == "tyre_load";
+                Ok(connectors
+                    .iter()
+                    .map(|&j| {
+                        let conn = &self.network.connectors[j];
+                        Constraint {
+                            name: if connectors.len() == 1 { name.clone() } else { format!("{name}.{}", conn.name) },
+                            kind: ConstraintKind::Response {
+                                probe: Probe {
+                                    name: format!("{}_deflection", conn.name),
+                                    target: crate::model::ProbeTarget::Relative(conn.a, conn.b),
+                                    quantity: crate::model::Quantity::Displacement,
+                                },
+                                factor: if force { conn.stiffness } else { 1.0 },
+                                band_hz,
+                                limit,
+                            },
+                        }
+                    })
+                    .collect())
+            }
+            "output" => {
+                let Some(o) = &c.output else {
+                    return self.err(span(&c.kind), &key, "missing field `output`");
+                };
+                let output = self.output(o, &format!("{key}.output"))?;
+                Ok(vec![Constraint {
+                    name,
+                    kind: ConstraintKind::Response {
+                        probe: self.outputs[output].clone(),
+                        factor: 1.0,
+                        band_hz: band(c)?,
+                        limit: positive_limit(c)?,
+                    },
+                }])
+            }
+            "damping_factor" => {
+                let Some(e) = &c.estimate else {
+                    return self.err(span(&c.kind), &key, "missing field `estimate`");
+                };
+                let estimate = self.estimate(e, &format!("{key}.estimate"))?;
+                let min = c.min.as_ref().map(|_| need(&c.min, "min")).transpose()?;
+                let max = c.max.as_ref().map(|_| need(&c.max, "max")).transpose()?;
+                if min.is_none() && max.is_none() {
+                    return self.err(span(&c.kind), &key, "give `min`, `max` or both");
+                }
+                if let (Some(a), Some(b)) = (min, max) {
+                    if a >= b {
+                        return self.err(c.min.as_ref().map(span).unwrap_or(0..0), &format!("{key}.min"), format!("inverted range: min {a} ≥ max {b}"));
+                    }
+                }
+                Ok(vec![Constraint { name, kind: ConstraintKind::DampingFactor { estimate, min, max } }])
+            }
+            "isolation" => {
+                let Some(e) = &c.estimate else {
+                    return self.err(span(&c.kind), &key, "missing field `estimate`");
+                };
+                let estimate = self.estimate(e, &format!("{key}.estimate"))?;
+                let idle_hz = need(&c.idle_hz, "idle_hz")?;
+                let ratio = c.ratio.as_ref().map(|_| need(&c.ratio, "ratio")).transpose()?.unwrap_or(0.7);
+                if idle_hz <= 0.0 || ratio <= 0.0 {
+                    return self.err(span(&c.kind), &key, "idle_hz and ratio must be > 0");
+                }
+                Ok(vec![Constraint { name, kind: ConstraintKind::Isolation { estimate, idle_hz, ratio } }])
+            }
+            other => self.err(
+                span(&c.kind),
+                &format!("{key}.kind"),
+                format!("unknown constraint kind `{other}`: expected engine_travel, connector_deflection, tyre_load, output, damping_factor or isolation"),
+            ),
+        }
+    }
+
+    fn algorithm(&self, s: &Spanned<String>, key: &str) -> Result<Algorithm> {
+        Algorithm::from_name(s.get_ref()).map_or_else(
+            || {
+                self.err(
+                    span(s),
+                    key,
+                    format!(
+                        "unknown algorithm `{}`: expected sqp, nelder-mead, particle-swarm or grid",
+                        s.get_ref()
+                    ),
+                )
+            },
+            Ok,
+        )
+    }
+
+    fn variable_ref(&self, vars: &[Variable], s: &Spanned<String>, key: &str) -> Result<usize> {
+        vars.iter()
+            .position(|v| &v.name == s.get_ref())
+            .map_or_else(
+                || self.err(span(s), key, format!("unknown variable `{}`", s.get_ref())),
+                Ok,
+            )
+    }
+
+    pub(in crate::study) fn validate(&self, raw: &RawOptimisation) -> Result<Option<Problem>> {
+        if raw.variables.is_empty() {
+            if raw.objective.is_some()
+                || !raw.constraints.is_empty()
+                || raw.carpet.is_some()
+                || raw.pareto.is_some()
+            {
+                return self.err(
+                    0..0,
+                    "variables",
+                    "an optimisation needs at least one [[variables]] entry",
+                );
+            }
+            return Ok(None);
+        }
+        let mut seen = HashSet::new();
+        let mut variables = Vec::new();
+        for (i, v) in raw.variables.iter().enumerate() {
+            if !seen.insert(v.name.get_ref().clone()) {
+                return self.err(
+                    span(&v.name),
+                    &format!("variables[{i}].name"),
+                    format!("`{}` is defined twice", v.name.get_ref()),
+                );
+            }
+            variables.push(self.variable(v)?);
+        }
+        let Some(obj) = raw.objective else {
+            return self.err(
+                0..0,
+                "objective",
+                "missing [objective] section (output, band_hz)",
+            );
+        };
+        let case = match &obj.case {
+            Some(c) => self
+                .cases
+                .iter()
+                .position(|k| &k.name == c.get_ref())
+                .map_or_else(
+                    || {
+                        let known: Vec<String> =
+                            self.cases.iter().map(|k| format!("`{}`", k.name)).collect();
+                        self.err(
+                            span(c),
+                            "objective.case",
+                            format!(
+                                "unknown case `{}`; the cases are {}",
+                                c.get_ref(),
+                                known.join(", ")
+                            ),
+                        )
+                    },
+                    Ok,
+                )?,
+            None => self.summary_case,
+        };
+        let objective = Objective {
+            measure: self.measure(obj, "objective")?,
+            case,
+        };
+        let mut seen = HashSet::new();
+        let mut constraints = Vec::new();
+        for c in raw.constraints {
+            if !seen.insert(c.name.get_ref().clone()) {
+                return self.err(
+                    span(&c.name),
+                    "constraints.name",
+                    format!("`{}` is defined twice", c.name.get_ref()),
+                );
+            }
+            constraints.extend(self.constraint(c)?);
+        }
+        let method = match raw.method {
+            Some(m) => {
+                let algorithm = match &m.algorithm {
+                    Some(a) => self.algorithm(a, "method.algorithm")?,
+                    None => Algorithm::Sqp,
+                };
+                let tolerance = match &m.tolerance {
+                    Some(t) if t.get_ref().is_finite() && *t.get_ref() > 0.0 => *t.get_ref(),
+                    Some(t) => {
+                        return self.err(
+                            span(t),
+                            "method.tolerance",
+                            "expected a positive tolerance",
+                        )
+                    }
+                    None => 1e-4,
+                };
+                let max_iterations = match &m.max_iterations {
+                    Some(n) if *n.get_ref() >= 1 => *n.get_ref() as usize,
+                    Some(n) => {
+                        return self.err(span(n), "method.max_iterations", "expected at least 1")
+                    }
+                    None => 100,
+                };
+                let seed = match &m.seed {
+                    Some(s) if *s.get_ref() >= 0 => *s.get_ref() as u64,
+                    Some(s) => return self.err(span(s), "method.seed", "expected a seed ≥ 0"),
+                    None => 1968,
+                };
+                let cross_checks = m
+                    .cross_checks
+                    .iter()
+                    .map(|c| self.algorithm(c, "method.cross_checks"))
+                    .collect::<Result<Vec<_>>>()?;
+                Method {
+                    algorithm,
+                    tolerance,
+                    max_iterations,
+                    seed,
+                    cross_checks,
+                }
+            }
+            None => Method {
+                algorithm: Algorithm::Sqp,
+                tolerance: 1e-4,
+                max_iterations: 100,
+                seed: 1968,
+                cross_checks: Vec::new(),
+            },
+        };
+        if method.algorithm == Algorithm::Grid || method.cross_checks.contains(&Algorithm::Grid) {
+            if let Some((i, _)) = variables
+                .iter()
+                .enumerate()
+                .find(|(_, v)| v.values.is_none())
+            {
+                return self.err(
+                    span(&raw.variables[i].name),
+                    &format!("variables.{}.values", variables[i].name),
+                    "the grid method needs `values` on every variable",
+                );
+            }
+        }
+        let carpet = match raw.carpet {
+            Some(c) => {
+                let x = self.variable_ref(&variables, &c.x, "carpet.x")?;
+                let y = self.variable_ref(&variables, &c.y, "carpet.y")?;
+                if x == y {
+                    return self.err(
+                        span(&c.y),
+                        "carpet.y",
+                        "carpet axes must be two different variables",
+                    );
+                }
+                let resolution = match &c.resolution {
+                    Some(r) if (2..=400).contains(r.get_ref()) => *r.get_ref() as usize,
+                    Some(r) => {
+                        return self.err(
+                            span(r),
+                            "carpet.resolution",
+                            "expected 2 to 400 points per axis",
+                        )
+                    }
+                    None => 25,
+                };
+                Some(Carpet { x, y, resolution })
+            }
+            None => None,
+        };
+        let pareto = match raw.pareto {
+            Some(p) => {
+                let points = match &p.points {
+                    Some(n) if (2..=2000).contains(n.get_ref()) => *n.get_ref() as usize,
+                    Some(n) => {
+                        return self.err(span(n), "pareto.points", "expected 2 to 2000 points")
+                    }
+                    None => 41,
+                };
+                Some(Pareto {
+                    comfort: self.measure(&p.comfort, "pareto.comfort")?,
+                    safety: self.measure(&p.safety, "pareto.safety")?,
+                    points,
+                })
+            }
+            None => None,
+        };
+        Ok(Some(Problem {
+            variables,
+            objective,
+            constraints,
+            method,
+            carpet,
+            pareto,
+        }))
+    }
+}
