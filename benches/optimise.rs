@@ -42,8 +42,8 @@ fn benches(c: &mut Criterion) {
         .optimisation
         .as_ref()
         .expect("the A.4 optimisation");
-    let ev = Evaluator::new(DesignSpace::new(&six_dof, main));
-    let ev_a4 = Evaluator::new(DesignSpace::new(&absorber, a4));
+    let ev = Evaluator::new(DesignSpace::new(six_dof.baseline(), main));
+    let ev_a4 = Evaluator::new(DesignSpace::new(absorber.baseline(), a4));
     let x0 = ev.space.start();
     let e0 = ev.evaluate(&x0).expect("the start point evaluates");
 

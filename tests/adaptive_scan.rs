@@ -142,7 +142,7 @@ fn adaptive_scan_finds_the_dense_scans_peaks_on_every_shipped_study() {
         let Some(problem) = &study.optimisation else {
             continue;
         };
-        let space = DesignSpace::new(&study, problem);
+        let space = DesignSpace::new(study.baseline(), problem);
         let mut state = 1968;
         for design in 0..40 {
             let u: Vec<f64> = (0..space.dimension())

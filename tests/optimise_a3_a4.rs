@@ -65,7 +65,7 @@ fn a3_grid_procedure_gives_22_and_52() {
 fn a3_continuous_optima_differ_from_the_grid() {
     let s = study("quarter_car_a3.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let sqp = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
     let nm = run(&ev, Algorithm::NelderMead, &mut NoProgress).unwrap();
     let grid = run(&ev, Algorithm::Grid, &mut NoProgress).unwrap();
@@ -129,7 +129,7 @@ fn a4_den_hartog_and_the_numerical_absorber() {
 fn a4_minimax_beats_den_hartog_and_puts_damping_on_one_basis() {
     let s = study("shake_absorber_a4.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let sqp = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
     let m1 = 1.01;
     let w7 = 2.0 * std::f64::consts::PI * 19.0;

@@ -17,7 +17,7 @@ use shake::study::optimisation::Algorithm;
 fn engine_travel_is_active_and_solvers_agree() {
     let s = study("hillman_minx_1968.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let as_built = ev.evaluate(&ev.space.as_built()).unwrap();
     // The as-built design (Table 3.1, η1 = .43) reproduces the `full` case's body peak.
     assert!((ev.space.as_built()[3] - 0.4149).abs() < 1e-3);
@@ -43,7 +43,7 @@ fn engine_travel_is_active_and_solvers_agree() {
 fn adjoint_sensitivities_match_finite_differences() {
     let s = study("hillman_minx_1968.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let x = vec![1.3, 25.0, 6.0, 0.35];
     let u = ev.space.to_unit(&x);
     for probe in 0..3 {

@@ -17,7 +17,7 @@ const SHIPPED: &str = include_str!("../studies/quarter_car_road_comfort.toml");
 fn objective_at(text: &str, rate: f64) -> f64 {
     let s = Study::from_str(Path::new("road.toml"), text).unwrap();
     let p = s.optimisation.as_ref().unwrap();
-    Evaluator::new(DesignSpace::new(&s, p))
+    Evaluator::new(DesignSpace::new(s.baseline(), p))
         .evaluate(&[rate])
         .unwrap()
         .objective
@@ -43,7 +43,7 @@ fn class_and_speed_scale_as_the_psd_says() {
 fn the_road_comfort_optimum_is_interior_and_solvers_agree() {
     let s = common::study("quarter_car_road_comfort.toml");
     let p = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, p));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), p));
     let sqp = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
     let nm = run(&ev, Algorithm::NelderMead, &mut NoProgress).unwrap();
     let x = sqp.best.x[0];

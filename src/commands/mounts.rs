@@ -68,7 +68,7 @@ pub fn mounts(study: &Study) -> Result<Artifacts, JobError> {
         .optimisation
         .as_ref()
         .ok_or_else(|| nothing_to_optimise(study))?;
-    let ev = Evaluator::new(DesignSpace::new(study, problem));
+    let ev = Evaluator::new(DesignSpace::new(study.baseline(), problem));
     let space = &ev.space;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
     bar.set_style(
@@ -526,7 +526,7 @@ fn carpet_files(
         row.push(if e.feasible() { "1" } else { "0" }.into());
         t.push(row);
     }
-    let space = DesignSpace::new(study, problem);
+    let space = DesignSpace::new(study.baseline(), problem);
     let objective: Vec<f64> = evals.iter().map(|e| e.objective.value).collect();
     let feasible: Vec<bool> = evals.iter().map(|e| e.feasible()).collect();
     let vx = problem.variables[c.x].clone();
@@ -680,7 +680,7 @@ fn den_hartog_table(
     // The optimum's absorber rate and stiffness, where the variables name them.
     let (mut k_opt, mut c_opt) = (f64::NAN, f64::NAN);
     if let Some(p) = problem {
-        let (net, case) = DesignSpace::new(study, p).apply(&best.x);
+        let (net, case) = DesignSpace::new(study.baseline(), p).apply(&best.x);
         k_opt = net.connectors[dh.absorber_spring].stiffness;
         c_opt = case.rates[dh.absorber_spring].rate;
     }

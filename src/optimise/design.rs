@@ -1,41 +1,44 @@
-//! Design variables → model: maps a point of the design space onto the study's network and
+//! Design variables → model: maps a point of the design space onto the baseline network and
 //! design damping case, and between physical values and the unit cube the solvers work in
 //! (u ∈ [0, 1] per variable, linear or logarithmic in the physical value).
+//!
+//! Neighbours: the [`Baseline`] comes from `model`/`analysis` types (the study layer builds
+//! it), the [`Problem`] from [`super::problem`]; [`super::evaluate`] assembles and measures
+//! the designs this module produces.
 
-use crate::model::{Attachment, BodyKind, DampingCase, Network};
-use crate::study::optimisation::{Optimisation, ParameterPath, Target, Variable};
-use crate::study::Study;
+use crate::analysis::decoupled::DecoupledEstimate;
+use crate::model::{Attachment, BodyKind, DampingCase, Load, Network, Probe};
 
-/// The design space of a study's optimisation.
+use super::problem::{ParameterPath, Problem, Target};
+
+/// The model-level inputs a problem is posed on: the designs are changes to these.
+#[derive(Clone, Copy, Debug)]
+pub struct Baseline<'a> {
+    /// Bodies and connectors as built.
+    pub network: &'a Network,
+    /// Damping cases ([`super::problem::Objective::case`] picks the design case).
+    pub cases: &'a [DampingCase],
+    /// The harmonic force: where it acts and its amplitude.
+    pub load: &'a Load,
+    /// Outputs a [`super::problem::Measure`] may name.
+    pub outputs: &'a [Probe],
+    /// Decoupled estimates damping-factor targets and constraints name.
+    pub decoupled: &'a [DecoupledEstimate],
+}
+
+/// The design space of a problem over a baseline.
 #[derive(Clone, Debug)]
 pub struct DesignSpace<'a> {
-    /// The study (its network and cases are the baseline).
-    pub study: &'a Study,
+    /// The network, cases, load, outputs and estimates the designs change.
+    pub baseline: Baseline<'a>,
     /// The optimisation problem.
-    pub problem: &'a Optimisation,
-}
-
-fn unit(v: &Variable, x: f64) -> f64 {
-    if v.log {
-        (x / v.lower).ln() / (v.upper / v.lower).ln()
-    } else {
-        (x - v.lower) / (v.upper - v.lower)
-    }
-}
-
-fn physical(v: &Variable, u: f64) -> f64 {
-    let u = u.clamp(0.0, 1.0);
-    if v.log {
-        v.lower * (v.upper / v.lower).powf(u)
-    } else {
-        v.lower + u * (v.upper - v.lower)
-    }
+    pub problem: &'a Problem,
 }
 
 impl<'a> DesignSpace<'a> {
-    /// The design space of `study` (which must have an optimisation).
-    pub fn new(study: &'a Study, problem: &'a Optimisation) -> Self {
-        DesignSpace { study, problem }
+    /// The design space of `problem` over `baseline`.
+    pub fn new(baseline: Baseline<'a>, problem: &'a Problem) -> Self {
+        DesignSpace { baseline, problem }
     }
 
     /// Number of variables.
@@ -49,7 +52,7 @@ impl<'a> DesignSpace<'a> {
             .variables
             .iter()
             .zip(u)
-            .map(|(v, &u)| physical(v, u))
+            .map(|(v, &u)| v.to_physical(u))
             .collect()
     }
 
@@ -59,20 +62,31 @@ impl<'a> DesignSpace<'a> {
             .variables
             .iter()
             .zip(x)
-            .map(|(v, &x)| unit(v, x))
+            .map(|(v, &x)| v.to_unit(x))
+            .collect()
+    }
+
+    /// dx/du of each variable at physical values `x`: converts a unit-cube gradient into one
+    /// per physical unit (∂f/∂x = (∂f/∂u) / (dx/du)).
+    pub fn dx_du(&self, x: &[f64]) -> Vec<f64> {
+        self.problem
+            .variables
+            .iter()
+            .zip(x)
+            .map(|(v, &x)| v.dx_du(x))
             .collect()
     }
 
     /// The design case as the study defines it.
     pub fn base_case(&self) -> &DampingCase {
-        &self.study.cases[self.problem.objective.case]
+        &self.baseline.cases[self.problem.objective.case]
     }
 
     /// Each variable's value in the as-built design: its `as_built` where given, else the study
     /// as written — scale 1, no added damping, the case's own rates, damping factors and
     /// parameters.
     pub fn as_built(&self) -> Vec<f64> {
-        let net = &self.study.network;
+        let net = self.baseline.network;
         let case = self.base_case();
         self.problem
             .variables
@@ -83,7 +97,7 @@ impl<'a> DesignSpace<'a> {
                 Target::AddedDamping(_) => 0.0,
                 Target::Damping(c) => case.rates[c[0]].rate,
                 Target::DampingFactor { estimate, .. } => {
-                    let e = &self.study.decoupled[*estimate];
+                    let e = &self.baseline.decoupled[*estimate];
                     crate::analysis::decoupled::decoupled(net, case, e).damping_factor
                 }
                 Target::Path(p) => read_path(net, *p),
@@ -105,7 +119,7 @@ impl<'a> DesignSpace<'a> {
     /// The network and design case at physical values `x`. Damping factors are set last, on
     /// the network the other variables have already changed (η depends on k and m).
     pub fn apply(&self, x: &[f64]) -> (Network, DampingCase) {
-        let mut net = self.study.network.clone();
+        let mut net = self.baseline.network.clone();
         let mut case = self.base_case().clone();
         for (v, &value) in self.problem.variables.iter().zip(x) {
             match &v.target {
@@ -145,7 +159,7 @@ impl<'a> DesignSpace<'a> {
                 set_damping_factor(
                     &net,
                     &mut case,
-                    &self.study.decoupled[*estimate],
+                    &self.baseline.decoupled[*estimate],
                     connectors,
                     value,
                 );
@@ -160,7 +174,7 @@ impl<'a> DesignSpace<'a> {
 fn set_damping_factor(
     net: &Network,
     case: &mut DampingCase,
-    est: &crate::analysis::decoupled::DecoupledEstimate,
+    est: &DecoupledEstimate,
     varied: &[usize],
     eta: f64,
 ) {

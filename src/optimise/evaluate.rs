@@ -4,13 +4,13 @@
 //! estimates. Values only here; gradients are in [`super::sensitivity`].
 
 use crate::analysis::decoupled::decoupled;
+use crate::analysis::decoupled::DecoupledEstimate;
 use crate::analysis::frf::{FrfEngine, SingularAt};
 use crate::analysis::peaks::{refined_peaks_of, Peak};
 use crate::model::{DampingCase, Model, Network, Probe};
-use crate::study::optimisation::{ConstraintKind, Measure, MeasureKind};
-use crate::study::Study;
 
 use super::design::DesignSpace;
+use super::problem::{ConstraintKind, Measure, MeasureKind, RoadInput};
 
 /// Fraction of the band maximum above which a local maximum joins the active set of the
 /// minimax subproblem (peaks move and swap as the design changes; the SLP must see the
@@ -83,7 +83,7 @@ pub struct Assembled {
     pub engine: FrfEngine,
     /// The probes of `engine`.
     pub probes: Vec<Probe>,
-    /// Where the study's force acts.
+    /// Where the baseline's force acts.
     pub load_at: crate::model::Attachment,
 }
 
@@ -212,14 +212,14 @@ fn measure_from(
 /// A scalar constraint's value (decoupled estimates of `network` under `case`); `None` for a
 /// response constraint.
 fn scalar_constraint(
-    study: &Study,
+    decoupled_estimates: &[DecoupledEstimate],
     network: &Network,
     case: &DampingCase,
     kind: &ConstraintKind,
 ) -> Option<ConstraintValue> {
     Some(match kind {
         ConstraintKind::DampingFactor { estimate, min, max } => {
-            let eta = decoupled(network, case, &study.decoupled[*estimate]).damping_factor;
+            let eta = decoupled(network, case, &decoupled_estimates[*estimate]).damping_factor;
             let below = min.map_or(f64::NEG_INFINITY, |m| (m - eta) / m);
             let above = max.map_or(f64::NEG_INFINITY, |m| (eta - m) / m);
             let margin = min
@@ -237,7 +237,7 @@ fn scalar_constraint(
             idle_hz,
             ratio,
         } => {
-            let f = decoupled(network, case, &study.decoupled[*estimate]).frequency_hz;
+            let f = decoupled(network, case, &decoupled_estimates[*estimate]).frequency_hz;
             let limit = ratio * idle_hz;
             ConstraintValue {
                 value: f,
@@ -264,7 +264,7 @@ impl<'a> Evaluator<'a> {
     /// [`Self::assemble`] with the outputs of `extra` measures as further probes, after the
     /// objective's and the response constraints'.
     fn assemble_with(&self, x: &[f64], extra: &[Measure]) -> Assembled {
-        let study = self.space.study;
+        let study = self.space.baseline;
         let problem = self.space.problem;
         let (network, case) = self.space.apply(x);
         let model = Model::assemble(&network);
@@ -301,7 +301,7 @@ impl<'a> Evaluator<'a> {
     ) -> Result<(Evaluation, Vec<MeasureValue>), SingularAt> {
         let a = self.assemble_with(x, extra);
         let problem = self.space.problem;
-        let force = self.space.study.load.amplitude.abs();
+        let force = self.space.baseline.load.amplitude.abs();
         let responses: Vec<(Measure, f64, f64)> = problem
             .constraints
             .iter()
@@ -346,7 +346,7 @@ impl<'a> Evaluator<'a> {
                     &a.network,
                     &a.case,
                     &a.model,
-                    &self.space.study.outputs[m.output],
+                    &self.space.baseline.outputs[m.output],
                     m,
                     road,
                 )?,
@@ -361,9 +361,9 @@ impl<'a> Evaluator<'a> {
         let objective = values.remove(0);
         let mut constraints = Vec::with_capacity(problem.constraints.len());
         for c in &problem.constraints {
-            let study = self.space.study;
+            let decoupled = self.space.baseline.decoupled;
             constraints.push(
-                match scalar_constraint(study, &a.network, &a.case, &c.kind) {
+                match scalar_constraint(decoupled, &a.network, &a.case, &c.kind) {
                     Some(v) => v,
                     None => {
                         let (v, limit) = responses_v
@@ -397,12 +397,12 @@ impl<'a> Evaluator<'a> {
             return None;
         }
         let (network, case) = self.space.apply(x);
-        scalar_constraint(self.space.study, &network, &case, kind)
+        scalar_constraint(self.space.baseline.decoupled, &network, &case, kind)
     }
 
     /// Value of another measure (a Pareto objective) at `x`, under the design case.
     pub fn measure(&self, x: &[f64], m: &Measure) -> Result<MeasureValue, SingularAt> {
-        let study = self.space.study;
+        let study = self.space.baseline;
         let (network, case) = self.space.apply(x);
         let model = Model::assemble(&network);
         if let Some(road) = &m.road {
@@ -433,7 +433,7 @@ pub fn road_measure(
     model: &Model,
     probe: &Probe,
     m: &Measure,
-    road: &crate::study::optimisation::RoadInput,
+    road: &RoadInput,
 ) -> Result<MeasureValue, SingularAt> {
     use nalgebra::Complex;
     let (lo, hi) = m.band_hz;
@@ -474,57 +474,4 @@ pub fn road_measure(
         at_hz: f64::NAN,
         points: vec![(f64::NAN, value)],
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::optimise::design::DesignSpace;
-
-    #[test]
-    fn shared_scans_give_the_one_by_one_values() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("studies")
-            .join("hillman_minx_1968.toml");
-        let study = Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
-        let problem = study.optimisation.as_ref().expect("the main job");
-        let pareto = problem.pareto.as_ref().expect("a Pareto section");
-        let ev = Evaluator::new(DesignSpace::new(&study, problem));
-        for u in [[0.5; 4], [0.0, 1.0, 0.2, 0.9], [1.0, 0.3, 0.7, 0.0]] {
-            let x = ev.space.to_physical(&u);
-            let extra = [pareto.comfort.clone(), pareto.safety.clone()];
-            let (e, m) = ev.evaluate_with(&x, &extra).unwrap();
-            // Each measure alone, on an engine with only its own probe.
-            let a = ev.assemble(&x);
-            assert_eq!(
-                e.objective,
-                measure_value(&a.engine, 0, &problem.objective.measure, 1.0).unwrap()
-            );
-            assert_eq!(m[0], ev.measure(&x, &pareto.comfort).unwrap());
-            assert_eq!(m[1], ev.measure(&x, &pareto.safety).unwrap());
-            assert_eq!(e.constraints.len(), problem.constraints.len());
-            let force = study.load.amplitude.abs();
-            let mut probe = 1;
-            for (i, (c, k)) in e.constraints.iter().zip(&problem.constraints).enumerate() {
-                match &k.kind {
-                    ConstraintKind::Response {
-                        factor, band_hz, ..
-                    } => {
-                        let m = Measure {
-                            output: 0,
-                            kind: MeasureKind::Peak,
-                            band_hz: *band_hz,
-                            normalise_static: false,
-                            weighting: crate::analysis::comfort::weighting::Weighting::Wk,
-                            road: None,
-                        };
-                        let alone = measure_value(&a.engine, probe, &m, force * factor).unwrap();
-                        assert_eq!(c.response.as_ref(), Some(&alone));
-                        probe += 1;
-                    }
-                    _ => assert_eq!(Some(c), ev.scalar_constraint_at(&x, i).as_ref()),
-                }
-            }
-        }
-    }
 }

@@ -8,13 +8,14 @@
 //! use shake::optimise::{run, design::DesignSpace, evaluate::Evaluator, NoProgress};
 //! let study = shake::study::Study::load("studies/hillman_minx_1968.toml".as_ref()).unwrap();
 //! let problem = study.optimisation.as_ref().unwrap();
-//! let ev = Evaluator::new(DesignSpace::new(&study, problem));
+//! let ev = Evaluator::new(DesignSpace::new(study.baseline(), problem));
 //! let outcome = run(&ev, problem.method.algorithm, &mut NoProgress).unwrap();
 //! println!("{:?} → {}", outcome.best.x, outcome.best.objective.value);
 //! ```
 
 pub mod derivative_free;
 pub mod design;
+pub use design::{Baseline, DesignSpace};
 pub mod evaluate;
 pub mod problem;
 pub mod sensitivity;
@@ -22,7 +23,7 @@ pub mod sqp;
 pub mod sweep;
 
 use crate::analysis::frf::SingularAt;
-use crate::study::optimisation::Algorithm;
+use problem::Algorithm;
 
 use evaluate::{Evaluation, Evaluator};
 

@@ -70,6 +70,37 @@ pub struct Variable {
     pub unit: String,
 }
 
+impl Variable {
+    /// The unit-cube coordinate of physical value `x` (linear or logarithmic in x).
+    pub fn to_unit(&self, x: f64) -> f64 {
+        if self.log {
+            (x / self.lower).ln() / (self.upper / self.lower).ln()
+        } else {
+            (x - self.lower) / (self.upper - self.lower)
+        }
+    }
+
+    /// The physical value at unit-cube coordinate `u` (clamped to [0, 1]).
+    pub fn to_physical(&self, u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        if self.log {
+            self.lower * (self.upper / self.lower).powf(u)
+        } else {
+            self.lower + u * (self.upper - self.lower)
+        }
+    }
+
+    /// dx/du at physical value `x`: x·ln(upper/lower) on a log scale, upper − lower on a
+    /// linear one.
+    pub fn dx_du(&self, x: f64) -> f64 {
+        if self.log {
+            x * (self.upper / self.lower).ln()
+        } else {
+            self.upper - self.lower
+        }
+    }
+}
+
 /// Peak or RMS of |H| over a band.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MeasureKind {

@@ -10,9 +10,9 @@
 
 use nalgebra::{Complex, DMatrix, DVector};
 
+use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::SingularAt;
 use crate::model::{CaseDamping, Model};
-use crate::study::optimisation::{ConstraintKind, MeasureKind};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator};
 
@@ -136,7 +136,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let d = derivatives(ev, x);
     let n = x.len();
     let problem = ev.space.problem;
-    let force = ev.space.study.load.amplitude.abs();
+    let force = ev.space.baseline.load.amplitude.abs();
     // d(scaled |H|)/du at each point of a measure, including a static normalisation.
     let point_grads = |probe: usize,
                        points: &[(f64, f64)],

@@ -5,8 +5,8 @@
 use rayon::prelude::*;
 
 use super::evaluate::{Evaluation, Evaluator};
+use super::problem::Pareto;
 use super::{OptimiseError, Outcome};
-use crate::study::optimisation::Pareto;
 
 /// Every combination of the listed values, in row-major order (last variable fastest).
 pub fn combinations(lists: &[Vec<f64>]) -> Vec<Vec<f64>> {

@@ -125,3 +125,22 @@ impl Context<'_> {
         Ok((lo, hi))
     }
 }
+
+impl super::Study {
+    /// The model-level inputs an optimisation of this study is posed on.
+    pub fn baseline(&self) -> crate::optimise::Baseline<'_> {
+        crate::optimise::Baseline {
+            network: &self.network,
+            cases: &self.cases,
+            load: &self.load,
+            outputs: &self.outputs,
+            decoupled: &self.decoupled,
+        }
+    }
+
+    /// The design space of the study's optimisation, when it has one.
+    pub fn design_space(&self) -> Option<crate::optimise::DesignSpace<'_>> {
+        let problem = self.optimisation.as_ref()?;
+        Some(crate::optimise::DesignSpace::new(self.baseline(), problem))
+    }
+}
