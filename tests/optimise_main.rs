@@ -23,7 +23,7 @@ fn engine_travel_is_active_and_solvers_agree() {
     assert!((ev.space.as_built()[3] - 0.4149).abs() < 1e-3);
     let sqp = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
     let nm = run(&ev, Algorithm::NelderMead, &mut NoProgress).unwrap();
-    assert!(sqp.converged && sqp.best.feasible());
+    assert!(sqp.converged() && sqp.best.feasible());
     assert!(sqp.best.objective.value < 0.6 * as_built.objective.value);
     assert!(
         (nm.best.objective.value - sqp.best.objective.value).abs()

@@ -261,7 +261,7 @@ pub fn mounts(study: &Study) -> Result<Artifacts, JobError> {
     ]);
     optimum.push(vec![
         "converged".into(),
-        if main.converged { "1" } else { "0" }.into(),
+        if main.converged() { "1" } else { "0" }.into(),
         "bool".into(),
     ]);
     let mut out = Artifacts::default();
@@ -292,7 +292,7 @@ pub fn mounts(study: &Study) -> Result<Artifacts, JobError> {
         problem.method.algorithm.name(),
         main.iterations,
         main.evaluations,
-        if main.converged { "converged" } else { "NOT converged" },
+        if main.converged() { "converged" } else { "NOT converged" },
     ));
     if let Some(s) = &status {
         md.para(&format!(
@@ -387,7 +387,7 @@ pub fn mounts(study: &Study) -> Result<Artifacts, JobError> {
             alg.name().into(),
             sig(o.best.objective.value, 5),
             o.evaluations.to_string(),
-            o.converged.to_string(),
+            o.converged().to_string(),
             o.best.feasible().to_string(),
             o.best
                 .x
@@ -497,7 +497,7 @@ fn status_text(
             sig(best, 4)
         ));
     }
-    if !main.converged {
+    if !main.converged() {
         return Some(format!(
             "the {} solver did not converge in {} iterations",
             problem.method.algorithm.name(),

@@ -1,33 +1,93 @@
-//! Design optimisation of mounts and dampers: design variables onto the model
-//! ([`design`]), objective and constraint values ([`evaluate`]) and their gradients
-//! ([`sensitivity`]), the minimax SLP with clarabel subproblems ([`sqp`]), argmin's
+//! Design optimisation of mounts and dampers: the problem as types ([`problem`]), design
+//! variables onto the model ([`design`]), objective and constraint values ([`evaluate`]) and
+//! their gradients ([`sensitivity`]), the [`Solver`] interface with its [`Termination`]
+//! ([`solver`]), the minimax SLP with clarabel subproblems ([`sqp`]), argmin's
 //! derivative-free solvers as cross-checks ([`derivative_free`]) and rayon sweeps — grid
 //! search, carpets, Pareto fronts ([`sweep`]).
 //!
-//! ```no_run
-//! use shake::optimise::{run, design::DesignSpace, evaluate::Evaluator, NoProgress};
-//! let study = shake::study::Study::load("studies/hillman_minx_1968.toml".as_ref()).unwrap();
+//! Layers: this module sits on `model` and `analysis` and knows nothing of study files; the
+//! study layer builds a [`Problem`] and a [`Baseline`], `commands::mounts` runs and renders.
+//!
+//! ```
+//! use shake::optimise::{run, Algorithm, DesignSpace, Evaluator, NoProgress};
+//! let src = r#"
+//! [study]
+//! name = "quarter car"
+//! units = "lbf-in-s"
+//!
+//! [[bodies]]
+//! name = "body"
+//! kind = "point"
+//! mass = 2.0
+//!
+//! [[bodies]]
+//! name = "axle"
+//! kind = "point"
+//! mass = 0.2
+//!
+//! [[connectors]]
+//! name = "suspension"
+//! from = "body"
+//! to = "axle"
+//! stiffness = 100.0
+//! damping = 3.0
+//!
+//! [[connectors]]
+//! name = "tyre"
+//! from = "axle"
+//! to = "ground"
+//! stiffness = 1000.0
+//!
+//! [load]
+//! at = "axle"
+//! amplitude = 1.0
+//!
+//! [[outputs]]
+//! name = "body_z"
+//! body = "body"
+//! quantity = "acceleration"
+//!
+//! [[variables]]
+//! name = "suspension_damping"
+//! target = "damping"
+//! connectors = ["suspension"]
+//! lower = 0.5
+//! upper = 20.0
+//! scale = "log"
+//!
+//! [objective]
+//! output = "body_z"
+//! band_hz = [0.5, 30.0]
+//!
+//! [method]
+//! algorithm = "sqp"
+//! "#;
+//! let study = shake::study::Study::from_str("inline.toml".as_ref(), src).unwrap();
 //! let problem = study.optimisation.as_ref().unwrap();
 //! let ev = Evaluator::new(DesignSpace::new(study.baseline(), problem));
-//! let outcome = run(&ev, problem.method.algorithm, &mut NoProgress).unwrap();
-//! println!("{:?} → {}", outcome.best.x, outcome.best.objective.value);
+//! let outcome = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
+//! assert!(outcome.converged(), "{}", outcome.termination);
+//! assert!(outcome.best.objective.value <= ev.evaluate(&ev.space.start()).unwrap().objective.value);
 //! ```
 
 pub mod derivative_free;
 pub mod design;
-pub use design::{Baseline, DesignSpace};
 pub mod evaluate;
 pub mod problem;
 pub mod sensitivity;
+pub mod solver;
 pub mod sqp;
 pub mod sweep;
 
+pub use design::{Baseline, DesignSpace};
+pub use evaluate::{Evaluation, Evaluator};
+pub use problem::{Algorithm, Method, Problem};
+pub use solver::{Criterion, NoProgress, Outcome, Progress, Solver, Termination};
+
 use crate::analysis::frf::SingularAt;
-use problem::Algorithm;
 
-use evaluate::{Evaluation, Evaluator};
-
-/// Why an optimisation could not run.
+/// Why an optimisation could not run at all (a run that stops short is an [`Outcome`] with
+/// its [`Termination`], not an error).
 #[derive(Debug, thiserror::Error)]
 pub enum OptimiseError {
     /// A design hit a singular dynamic stiffness.
@@ -38,50 +98,31 @@ pub enum OptimiseError {
     Solver(String),
 }
 
-/// A solver's result.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
-    /// The best design found.
-    pub best: Evaluation,
-    /// Iterations used.
-    pub iterations: usize,
-    /// Designs evaluated.
-    pub evaluations: usize,
-    /// True when the solver met its convergence test (not its iteration limit).
-    pub converged: bool,
-    /// (iteration, objective, violation, trust radius) per iteration.
-    pub history: Vec<(usize, f64, f64, f64)>,
+/// The solver `algorithm` names, with `method`'s settings.
+pub fn solver(algorithm: Algorithm, method: &Method) -> Box<dyn Solver> {
+    match algorithm {
+        Algorithm::Sqp => Box::new(sqp::Slp {
+            tolerance: method.tolerance,
+            max_iterations: method.max_iterations,
+        }),
+        Algorithm::NelderMead => Box::new(derivative_free::NelderMead {
+            tolerance: method.tolerance,
+            max_iterations: method.max_iterations,
+        }),
+        Algorithm::ParticleSwarm => Box::new(derivative_free::ParticleSwarm {
+            seed: method.seed,
+            max_iterations: method.max_iterations,
+        }),
+        Algorithm::Grid => Box::new(sweep::Grid),
+    }
 }
 
-/// Where a long run reports its iterations (a progress bar in the CLI).
-pub trait Progress {
-    /// Called once per iteration with the current objective.
-    fn tick(&mut self, iteration: usize, objective: f64);
-}
-
-/// A [`Progress`] that reports nothing.
-pub struct NoProgress;
-
-impl Progress for NoProgress {
-    fn tick(&mut self, _: usize, _: f64) {}
-}
-
-/// Run `algorithm` from the design space's start point.
+/// Run `algorithm` (with the problem's method settings) from the design space's start point.
 pub fn run(
     ev: &Evaluator,
     algorithm: Algorithm,
     progress: &mut dyn Progress,
 ) -> Result<Outcome, OptimiseError> {
     let method = &ev.space.problem.method;
-    let x0 = ev.space.start();
-    match algorithm {
-        Algorithm::Sqp => sqp::minimise(ev, &x0, method.tolerance, method.max_iterations, progress),
-        Algorithm::NelderMead => {
-            derivative_free::nelder_mead(ev, &x0, method.tolerance, method.max_iterations)
-        }
-        Algorithm::ParticleSwarm => {
-            derivative_free::particle_swarm(ev, &x0, method.seed, method.max_iterations)
-        }
-        Algorithm::Grid => sweep::grid(ev),
-    }
+    solver(algorithm, method).minimise(ev, &ev.space.start(), progress)
 }

@@ -5,8 +5,17 @@
 //! (envelope theorem). That is computed by the adjoint method: with Z x = F and Z y = c
 //! (Z is symmetric), dH/dp = −(iω)^order · yᵀ (∂Z/∂p) x, one extra solve per point for any
 //! number of parameters. ∂Z/∂p = ∂K/∂p − ω²∂M/∂p + i(ω ∂C/∂p + ∂H/∂p), with the matrix
-//! derivatives taken by central differences of the assembly — exact (to rounding) because
-//! every variable target enters M, K, C and H affinely.
+//! derivatives taken by central differences of the assembly in the unit cube (step 10⁻⁶,
+//! one-sided at the bounds). Those are exact to rounding only where M, K, C and H are affine
+//! in u: linear-scale stiffness, damping, mass and loss-factor variables. For log-scale
+//! variables (x is exponential in u), station paths (stations enter K through the lever
+//! arms, quadratically) and damping-factor targets (η sets rates through √(k/m)), the
+//! differences carry an O(h²) truncation error (one-sided: O(h)) — small beside the SLP's
+//! tolerances, and checked against finite differences of |H| in `tests/optimise_main.rs`.
+//!
+//! Neighbours: values and assemblies from [`super::evaluate`], the unit-cube map of
+//! [`super::design`]; the gradients feed [`super::sqp`] and the sensitivity table of
+//! `commands::mounts`.
 
 use nalgebra::{Complex, DMatrix, DVector};
 

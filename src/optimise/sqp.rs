@@ -14,17 +14,24 @@
 //! reduction is at least a tenth of the predicted one; Δ grows on good steps that reach the
 //! trust-region edge and shrinks on rejected ones. Peaks are re-found (refined) every
 //! iteration.
+//!
+//! Termination ([`Termination`]): converged when the predicted reduction or the trust radius
+//! falls below the tolerance; stalled when the radius collapses while clarabel returns no
+//! solution (a status other than solved, counted apart from rejected steps); subproblem
+//! failed, ending the run at once, when clarabel's settings or solver cannot be built.
+//!
+//! Neighbours: values from [`super::evaluate`], gradients from [`super::sensitivity`]; the
+//! merit is shared with [`super::derivative_free`].
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
-use crate::analysis::frf::SingularAt;
-
 use super::evaluate::{Evaluation, Evaluator};
 use super::sensitivity::gradients;
-use super::{OptimiseError, Outcome, Progress};
+use super::solver::{Criterion, Outcome, Progress, Solver, Termination};
+use super::OptimiseError;
 
 /// Penalty weight on normalised constraint violation in the merit function and the LP.
 pub const PENALTY: f64 = 10.0;
@@ -44,13 +51,23 @@ struct Lp {
     model_merit: f64,
 }
 
+/// What one linear subproblem gave.
+enum Subproblem {
+    /// Clarabel solved it.
+    Solved(Lp),
+    /// Clarabel ran but returned this status (not solved or almost solved).
+    Unsolved(SolverStatus),
+    /// Clarabel's settings or solver could not be built: this message.
+    Failed(String),
+}
+
 fn solve_lp(
     e: &Evaluation,
     u: &[f64],
     f0: f64,
     delta: f64,
     ev: &Evaluator,
-) -> Result<Option<Lp>, SingularAt> {
+) -> Result<Subproblem, OptimiseError> {
     let g = gradients(ev, e)?;
     let n = u.len();
     let mc = e.constraints.len();
@@ -125,30 +142,63 @@ fn solve_lp(
         row += 1;
     }
     let a = CscMatrix::new_from_triplets(row, nz, rows, cols, vals);
-    let p = CscMatrix::new_from_triplets(nz, nz, Vec::new(), Vec::new(), Vec::new());
     let mut q = vec![0.0; nz];
     q[n] = 1.0;
     for qi in q.iter_mut().skip(n + 1) {
         *qi = PENALTY;
     }
-    let Ok(settings) = DefaultSettingsBuilder::default().verbose(false).build() else {
-        return Ok(None);
+    Ok(solve_linear_program(&a, &b, &q, n))
+}
+
+/// Solve min qᵀz s.t. A z ≤ b with clarabel (A z + s = b, s ≥ 0); z = (du, t, slacks), `n`
+/// design variables first.
+fn solve_linear_program(a: &CscMatrix<f64>, b: &[f64], q: &[f64], n: usize) -> Subproblem {
+    let nz = q.len();
+    let p = CscMatrix::new_from_triplets(nz, nz, Vec::new(), Vec::new(), Vec::new());
+    let settings = match DefaultSettingsBuilder::default().verbose(false).build() {
+        Ok(s) => s,
+        Err(e) => return Subproblem::Failed(format!("clarabel settings: {e}")),
     };
-    let cones = [NonnegativeConeT(row)];
-    let Ok(mut solver) = DefaultSolver::new(&p, &q, &a, &b, &cones, settings) else {
-        return Ok(None);
+    let cones = [NonnegativeConeT(b.len())];
+    let mut solver = match DefaultSolver::new(&p, q, a, b, &cones, settings) {
+        Ok(s) => s,
+        Err(e) => return Subproblem::Failed(format!("clarabel: {e}")),
     };
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
-        _ => return Ok(None),
+        status => return Subproblem::Unsolved(status),
     }
     let z = &solver.solution.x;
     let model_merit = z[n] + PENALTY * z[n + 1..].iter().map(|s| s.max(0.0)).sum::<f64>();
-    Ok(Some(Lp {
+    Subproblem::Solved(Lp {
         du: z[..n].to_vec(),
         model_merit,
-    }))
+    })
+}
+
+/// The minimax SLP.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Slp {
+    /// Trust radius and predicted-reduction tolerance, unit-cube units.
+    pub tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl Solver for Slp {
+    fn name(&self) -> &'static str {
+        "sqp"
+    }
+
+    fn minimise(
+        &self,
+        ev: &Evaluator,
+        x0: &[f64],
+        progress: &mut dyn Progress,
+    ) -> Result<Outcome, OptimiseError> {
+        minimise(ev, x0, self.tolerance, self.max_iterations, progress)
+    }
 }
 
 /// Run the SLP from physical start `x0`.
@@ -166,23 +216,37 @@ pub fn minimise(
     let mut delta: f64 = 0.25;
     let mut evaluations = 1;
     let mut history = vec![(0, e.objective.value, e.violation(), delta)];
-    let mut converged = false;
+    let mut termination = Termination::IterationLimit;
     let mut iterations = 0;
     for it in 1..=max_iterations {
         iterations = it;
         progress.tick(it, e.objective.value);
-        let Some(lp) = solve_lp(&e, &u, f0, delta, ev)? else {
-            delta *= 0.3;
-            if delta < tolerance {
-                converged = e.feasible();
+        let lp = match solve_lp(&e, &u, f0, delta, ev)? {
+            Subproblem::Solved(lp) => lp,
+            Subproblem::Failed(message) => {
+                termination = Termination::SubproblemFailed { message };
                 break;
             }
-            continue;
+            // A smaller trust region may give clarabel an LP it can solve.
+            Subproblem::Unsolved(status) => {
+                delta *= 0.3;
+                if delta < tolerance {
+                    termination = Termination::Stalled {
+                        reason: format!(
+                            "clarabel returned {status:?} for the linear subproblem down to trust radius {delta:.1e}"
+                        ),
+                    };
+                    break;
+                }
+                continue;
+            }
         };
         let here = merit(&e, f0);
         let predicted = here - lp.model_merit;
         if predicted <= 1e-3 * tolerance {
-            converged = true;
+            termination = Termination::Converged {
+                criterion: Criterion::PredictedReduction,
+            };
             break;
         }
         let un: Vec<f64> = u
@@ -205,7 +269,9 @@ pub fn minimise(
         }
         history.push((it, e.objective.value, e.violation(), delta));
         if delta < tolerance {
-            converged = true;
+            termination = Termination::Converged {
+                criterion: Criterion::TrustRadius,
+            };
             break;
         }
     }
@@ -213,7 +279,43 @@ pub fn minimise(
         best: e,
         iterations,
         evaluations,
-        converged,
+        termination,
         history,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn box_lp(m: usize) -> (CscMatrix<f64>, Vec<f64>) {
+        // min t over (du, t, s) with du ≤ 1, −du ≤ 1, −t ≤ 0, −s ≤ 0.
+        let a = CscMatrix::new_from_triplets(
+            4,
+            3,
+            vec![0, 1, 2, 3],
+            vec![0, 0, 1, 2],
+            vec![1.0, -1.0, -1.0, -1.0],
+        );
+        (a, vec![1.0; m])
+    }
+
+    #[test]
+    fn a_solvable_lp_is_solved() {
+        let (a, b) = box_lp(4);
+        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1) {
+            Subproblem::Solved(lp) => assert!(lp.model_merit.abs() < 1e-6, "{}", lp.model_merit),
+            _ => panic!("expected a solution"),
+        }
+    }
+
+    #[test]
+    fn a_subproblem_clarabel_cannot_build_is_a_failure_with_its_message() {
+        // b one row short of A: clarabel refuses to build the solver.
+        let (a, b) = box_lp(3);
+        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1) {
+            Subproblem::Failed(m) => assert!(m.contains("dimensions"), "{m}"),
+            _ => panic!("expected a build failure"),
+        }
+    }
 }

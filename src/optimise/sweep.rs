@@ -1,12 +1,16 @@
 //! Sweeps over the design space, in parallel with rayon (each point independent, results in
 //! input order, so any thread count gives the same numbers): the thesis's grid search over
 //! listed values, carpets over two variables, and the comfort/safety Pareto front.
+//!
+//! Neighbours: designs from [`super::design`], values from [`super::evaluate`]; the grid is
+//! one of the [`Solver`]s.
 
 use rayon::prelude::*;
 
 use super::evaluate::{Evaluation, Evaluator};
 use super::problem::Pareto;
-use super::{OptimiseError, Outcome};
+use super::solver::{Criterion, Outcome, Progress, Solver, Termination};
+use super::OptimiseError;
 
 /// Every combination of the listed values, in row-major order (last variable fastest).
 pub fn combinations(lists: &[Vec<f64>]) -> Vec<Vec<f64>> {
@@ -50,6 +54,26 @@ pub fn best_of(evals: &[Evaluation]) -> Option<&Evaluation> {
     })
 }
 
+/// Grid search over each variable's `values` (the thesis's procedure), its bounds where it
+/// lists none; converged once every combination is evaluated.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Grid;
+
+impl Solver for Grid {
+    fn name(&self) -> &'static str {
+        "grid"
+    }
+
+    fn minimise(
+        &self,
+        ev: &Evaluator,
+        _: &[f64],
+        _: &mut dyn Progress,
+    ) -> Result<Outcome, OptimiseError> {
+        grid(ev)
+    }
+}
+
 /// Grid search over each variable's `values` (the thesis's procedure).
 pub fn grid(ev: &Evaluator) -> Result<Outcome, OptimiseError> {
     let lists: Vec<Vec<f64>> = ev
@@ -69,7 +93,9 @@ pub fn grid(ev: &Evaluator) -> Result<Outcome, OptimiseError> {
         best,
         iterations: 1,
         evaluations: evals.len(),
-        converged: true,
+        termination: Termination::Converged {
+            criterion: Criterion::Exhaustive,
+        },
     })
 }
 
