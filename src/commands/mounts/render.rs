@@ -1,0 +1,349 @@
+//! The files of `optimise mounts` from a [`MountsRun`]: optimum.csv, history.csv,
+//! reproduction.csv, report.md (its plots in [`super::plots`]) and the console summary.
+//! Formatting only: nothing here calls into `optimise`.
+
+use crate::optimise::evaluate::Evaluation;
+use crate::optimise::problem::{ConstraintKind, MeasureKind};
+use crate::report::markdown::Markdown;
+use crate::report::table::{num, sig, Table};
+use crate::report::Artifacts;
+use crate::study::Study;
+
+use super::super::frf::response_unit;
+use super::super::JobError;
+use super::run::MountsRun;
+
+/// Designs within this fraction of a limit count as on it (an active constraint).
+const ACTIVE_TOLERANCE: f64 = 1e-3;
+
+/// Turn the run into its files.
+pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
+    let study = r.study;
+    let mut values = super::quantities::named_values(r);
+    super::super::reproduction::add_derived(study, &mut values, true)?;
+    let (repro_csv, repro_md) = super::super::reproduction::reproduction(study, &values, true)?;
+    let obj_unit = objective_unit(r);
+    let mut out = Artifacts::default();
+    out.file("optimum.csv", optimum_csv(r, &obj_unit).to_csv());
+    out.file("history.csv", history_csv(r).to_csv());
+    if !repro_csv.rows.is_empty() {
+        out.file("reproduction.csv", repro_csv.to_csv());
+    }
+    let status = status_text(r);
+    let mut md = Markdown::new(&format!("{} — optimisation", study.name));
+    md.para(&generated_by(r));
+    if let Some(s) = &status {
+        md.para(&format!(
+            "**Goal not reached: {s}.** The best point found is reported below."
+        ));
+    }
+    let vt = variables_table(r);
+    md.heading("Design variables").table(&vt);
+    objective_section(r, &obj_unit, &mut md);
+    if !r.problem.constraints.is_empty() {
+        md.heading("Constraints").table(&constraints_table(r));
+    }
+    md.heading("Solvers").table(&solvers_table(r));
+    super::plots::carpet_and_front(r, &mut out, &mut md)?;
+    if let Some(dh) = &r.den_hartog {
+        md.heading("Den Hartog's absorber formulas against the numerical optimum");
+        md.para(
+            "Den Hartog refers his damping factor to c_c = 2·m1·ω7 (the main mass's frequency, 19 Hz); \
+             eq. 3.4(6) refers η1 to 2·m1·ω1 (the engine on its mounts). The rates below put both on \
+             one basis, lbf·s/in.",
+        );
+        md.table(&super::plots::den_hartog_table(dh, r));
+    }
+    if !repro_md.rows.is_empty() {
+        md.heading("Reproduction of the thesis").table(&repro_md);
+    }
+    if !study.notes.is_empty() {
+        md.heading("Notes on the source");
+        for n in &study.notes {
+            md.para(&format!("- {n}"));
+        }
+    }
+    out.file("report.md", md.finish());
+    let best = r.best();
+    out.console = format!(
+        "{}: optimum {} = {} ({} as built){}\n{}",
+        study.name,
+        study.outputs[r.problem.objective.measure.output].name,
+        sig(best.objective.value, 5),
+        sig(r.as_built.objective.value, 5),
+        if best.feasible() { "" } else { ", INFEASIBLE" },
+        vt.to_text()
+    );
+    out.unmet_goal = status;
+    Ok(out)
+}
+
+fn objective_unit(r: &MountsRun) -> String {
+    let (study, m) = (r.study, &r.problem.objective.measure);
+    if m.road.is_some() {
+        format!("{}/s², weighted", study.units.length())
+    } else if m.normalise_static {
+        "1 (× static)".to_string()
+    } else {
+        response_unit(study.units, &study.outputs[m.output])
+    }
+}
+
+fn bool_cell(b: bool) -> String {
+    if b { "1" } else { "0" }.into()
+}
+
+fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
+    let best = r.best();
+    let mut t = Table::new(&["name", "value", "unit"]);
+    for (v, x) in r.problem.variables.iter().zip(&best.x) {
+        t.push(vec![v.name.clone(), num(*x), v.unit.clone()]);
+    }
+    t.push(vec![
+        "objective".into(),
+        num(best.objective.value),
+        obj_unit.to_string(),
+    ]);
+    t.push(vec![
+        "objective_frequency_hz".into(),
+        num(best.objective.at_hz),
+        "Hz".into(),
+    ]);
+    for (c, v) in r.problem.constraints.iter().zip(&best.constraints) {
+        let unit = constraint_unit(r.study, &c.kind);
+        t.push(vec![c.name.clone(), num(v.value), unit.clone()]);
+        t.push(vec![format!("{}.margin", c.name), num(v.margin), unit]);
+    }
+    for d in &r.estimates {
+        t.push(vec![
+            format!("{}.damping_factor", d.name),
+            num(d.damping_factor),
+            "1".into(),
+        ]);
+        t.push(vec![
+            format!("{}.frequency_hz", d.name),
+            num(d.frequency_hz),
+            "Hz".into(),
+        ]);
+    }
+    t.push(vec![
+        "feasible".into(),
+        bool_cell(best.feasible()),
+        "bool".into(),
+    ]);
+    t.push(vec![
+        "converged".into(),
+        bool_cell(r.main.outcome.converged()),
+        "bool".into(),
+    ]);
+    t
+}
+
+fn history_csv(r: &MountsRun) -> Table {
+    let mut t = Table::new(&["iteration", "objective", "violation", "trust_radius"]);
+    for (it, f, v, d) in &r.main.outcome.history {
+        t.push(vec![it.to_string(), num(*f), num(*v), num(*d)]);
+    }
+    t
+}
+
+fn generated_by(r: &MountsRun) -> String {
+    let (study, problem, main) = (r.study, r.problem, &r.main.outcome);
+    let m = &problem.objective.measure;
+    format!(
+        "Generated by `optimise mounts {}`. Objective: {} of `{}` over {}–{} Hz, case `{}`{}. Solver: {} ({} iterations, {} evaluations, {}).",
+        study.path.display(),
+        match m.kind {
+            MeasureKind::Peak => "refined peak",
+            MeasureKind::Rms => "RMS",
+            MeasureKind::WeightedRms => "ISO 2631-1 weighted r.m.s. on the road",
+        },
+        study.outputs[m.output].name,
+        m.band_hz.0,
+        m.band_hz.1,
+        study.cases[problem.objective.case].name,
+        if m.normalise_static { ", divided by its static value" } else { "" },
+        problem.method.algorithm.name(),
+        main.iterations,
+        main.evaluations,
+        if main.converged() {
+            main.termination.to_string()
+        } else {
+            format!("NOT converged — {}", main.termination)
+        },
+    )
+}
+
+fn variables_table(r: &MountsRun) -> Table {
+    let (best, as_built) = (r.best(), &r.as_built);
+    let mut t = Table::new(&[
+        "variable",
+        "lower",
+        "upper",
+        "as built",
+        "optimum",
+        "unit",
+        "∂objective/∂x",
+        "elasticity",
+    ]);
+    for (i, v) in r.problem.variables.iter().enumerate() {
+        let dfdx = r.objective_gradient[i];
+        let el = dfdx * best.x[i] / best.objective.value;
+        t.push(vec![
+            v.name.clone(),
+            num(v.lower),
+            num(v.upper),
+            sig(as_built.x[i], 4),
+            sig(best.x[i], 4),
+            v.unit.clone(),
+            sig(dfdx, 3),
+            sig(el, 3),
+        ]);
+    }
+    t
+}
+
+fn objective_section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
+    let (best, as_built) = (r.best(), &r.as_built);
+    let mut t = Table::new(&["", "as built", "optimum", "change"]);
+    t.push(vec![
+        format!("objective ({obj_unit})"),
+        sig(as_built.objective.value, 4),
+        sig(best.objective.value, 4),
+        format!(
+            "{:+.1}%",
+            100.0 * (best.objective.value / as_built.objective.value - 1.0)
+        ),
+    ]);
+    t.push(vec![
+        "at (Hz)".into(),
+        sig(as_built.objective.at_hz, 4),
+        sig(best.objective.at_hz, 4),
+        String::new(),
+    ]);
+    md.heading("Objective").table(&t);
+    if r.problem.objective.measure.road.is_some() {
+        let si = r.study.units.to_si().length;
+        md.para(&format!(
+            "As ISO 2631-1 expresses it: a_w = {} m/s² as built, {} m/s² at the optimum.",
+            sig(as_built.objective.value * si, 3),
+            sig(best.objective.value * si, 3)
+        ));
+    }
+}
+
+fn constraints_table(r: &MountsRun) -> Table {
+    let mut t = Table::new(&["constraint", "as built", "optimum", "margin", "active"]);
+    for (c, (b, a)) in r
+        .problem
+        .constraints
+        .iter()
+        .zip(r.best().constraints.iter().zip(&r.as_built.constraints))
+    {
+        let active = b.normalised.abs() <= ACTIVE_TOLERANCE;
+        t.push(vec![
+            format!("{} ({})", c.name, constraint_unit(r.study, &c.kind)),
+            sig(a.value, 4),
+            sig(b.value, 4),
+            sig(b.margin, 3),
+            if active {
+                "**active**".into()
+            } else if b.normalised > 0.0 {
+                "violated".into()
+            } else {
+                String::new()
+            },
+        ]);
+    }
+    t
+}
+
+fn solvers_table(r: &MountsRun) -> Table {
+    let mut t = Table::new(&[
+        "solver",
+        "objective",
+        "evaluations",
+        "converged",
+        "feasible",
+        "variables",
+        "termination",
+    ]);
+    for s in r.solvers() {
+        let o = &s.outcome;
+        t.push(vec![
+            s.algorithm.name().into(),
+            sig(o.best.objective.value, 5),
+            o.evaluations.to_string(),
+            o.converged().to_string(),
+            o.best.feasible().to_string(),
+            o.best
+                .x
+                .iter()
+                .map(|v| sig(*v, 4))
+                .collect::<Vec<_>>()
+                .join(", "),
+            o.termination.to_string(),
+        ]);
+    }
+    t
+}
+
+/// The unit of a constraint's value.
+pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
+    match kind {
+        ConstraintKind::Response { factor, probe, .. } => {
+            if *factor != 1.0 {
+                study.units.force().into()
+            } else if probe.is_rotation() {
+                "rad".into()
+            } else {
+                study.units.length().into()
+            }
+        }
+        ConstraintKind::DampingFactor { .. } => "1".into(),
+        ConstraintKind::Isolation { .. } => "Hz".into(),
+    }
+}
+
+/// Why the goal was not reached, if it was not: no feasible design, or a main solver that
+/// stopped without converging.
+fn status_text(r: &MountsRun) -> Option<String> {
+    let main = &r.main.outcome;
+    if !main.best.feasible() {
+        return Some(infeasible_text(r, &main.best));
+    }
+    let name = r.problem.method.algorithm.name();
+    match &main.termination {
+        t if t.converged() => None,
+        crate::optimise::Termination::IterationLimit => Some(format!(
+            "the {name} solver did not converge in {} iterations",
+            main.iterations
+        )),
+        t => Some(format!("the {name} solver did not converge: {t}")),
+    }
+}
+
+fn infeasible_text(r: &MountsRun, best: &Evaluation) -> String {
+    let Some((i, c)) = best
+        .constraints
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.normalised.total_cmp(&b.1.normalised))
+    else {
+        return "no feasible design".into();
+    };
+    // The best this constraint reached anywhere we looked.
+    let mut least = c.value.min(r.as_built.constraints[i].value);
+    if let Some(carpet) = &r.carpet {
+        for e in &carpet.evaluations {
+            least = least.min(e.constraints[i].value);
+        }
+    }
+    let limit = c.value + c.margin;
+    format!(
+        "no feasible design: constraint `{}` cannot be met (limit {}, best achievable value found {})",
+        r.problem.constraints[i].name,
+        sig(limit, 4),
+        sig(least, 4)
+    )
+}

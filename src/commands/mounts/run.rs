@@ -1,0 +1,294 @@
+//! The run of `optimise mounts`: every computation, no formatting. Returns a [`MountsRun`]
+//! of typed values that [`super::render`] turns into files without calling back into
+//! `optimise`.
+
+use std::collections::BTreeMap;
+
+use crate::analysis::decoupled::{decoupled, DecoupledResult};
+use crate::analysis::den_hartog::AbsorberOptimum;
+use crate::optimise::evaluate::{Evaluation, Evaluator};
+use crate::optimise::problem::{
+    Algorithm, Carpet, Measure, ParameterPath, Pareto, Problem, Target,
+};
+use crate::optimise::sensitivity::gradients;
+use crate::optimise::sweep::{self, TradeOff};
+use crate::optimise::{run, Outcome, Progress};
+use crate::study::Study;
+
+use super::super::JobError;
+
+/// One solver's run.
+#[derive(Clone, Debug)]
+pub struct SolverRun {
+    /// Which solver.
+    pub algorithm: Algorithm,
+    /// What it found and why it stopped.
+    pub outcome: Outcome,
+}
+
+/// The carpet over two variables, the others at the optimum.
+#[derive(Clone, Debug)]
+pub struct CarpetRun {
+    /// Which variables and how fine.
+    pub spec: Carpet,
+    /// Every design of the carpet, row-major (x fastest).
+    pub evaluations: Vec<Evaluation>,
+    /// The optimum in the carpet's unit coordinates.
+    pub optimum_unit: (f64, f64),
+    /// The as-built design in the carpet's unit coordinates (clamped onto the carpet).
+    pub as_built_unit: (f64, f64),
+}
+
+/// The best listed-value combination for one Pareto measure.
+#[derive(Clone, Debug)]
+pub struct GridOptima {
+    /// Variables of the combination least in comfort.
+    pub comfort: Vec<f64>,
+    /// Variables of the combination least in safety.
+    pub safety: Vec<f64>,
+}
+
+/// The comfort/safety trade-off.
+#[derive(Clone, Debug)]
+pub struct ParetoRun {
+    /// The measures and sampling.
+    pub spec: Pareto,
+    /// Non-dominated feasible designs, by comfort.
+    pub front: Vec<TradeOff>,
+    /// Every design evaluated (the as-built and optimum designs last).
+    pub all: Vec<TradeOff>,
+    /// The knee of the front.
+    pub knee: Option<TradeOff>,
+    /// The grid procedure's optima, where every variable lists values.
+    pub grid: Option<GridOptima>,
+}
+
+/// Den Hartog's formulas (A.4) beside the numerical optimum.
+#[derive(Clone, Debug)]
+pub struct DenHartogRun {
+    /// The formulas' optimum for the study's network and design case.
+    pub formulas: AbsorberOptimum,
+    /// The objective at the formulas' design, where the variables can express it.
+    pub objective_at_formulas: Option<f64>,
+    /// Absorber mass.
+    pub absorber_mass: f64,
+    /// The absorber spring's rate as built.
+    pub built_stiffness: f64,
+    /// The absorber spring's rate at the numerical optimum.
+    pub optimum_stiffness: f64,
+    /// The absorber damper's rate at the numerical optimum.
+    pub optimum_rate: f64,
+}
+
+/// Everything `optimise mounts` computed.
+#[derive(Clone, Debug)]
+pub struct MountsRun<'a> {
+    /// The study.
+    pub study: &'a Study,
+    /// Its optimisation problem.
+    pub problem: &'a Problem,
+    /// The as-built design.
+    pub as_built: Evaluation,
+    /// The main solver.
+    pub main: SolverRun,
+    /// The cross-checks, in the study's order.
+    pub checks: Vec<SolverRun>,
+    /// ∂objective/∂x per variable at the optimum (per physical unit).
+    pub objective_gradient: Vec<f64>,
+    /// The decoupled estimates at the optimum.
+    pub estimates: Vec<DecoupledResult>,
+    /// The carpet, if asked for.
+    pub carpet: Option<CarpetRun>,
+    /// The Pareto front, if asked for.
+    pub pareto: Option<ParetoRun>,
+    /// Den Hartog's absorber, if the study names it.
+    pub den_hartog: Option<DenHartogRun>,
+    /// The summary's quantities (modes, decoupled estimates as built), for seeds.
+    pub summary: BTreeMap<String, f64>,
+}
+
+impl MountsRun<'_> {
+    /// The best design of the main solver.
+    pub fn best(&self) -> &Evaluation {
+        &self.main.outcome.best
+    }
+
+    /// Every solver run, the main one first.
+    pub fn solvers(&self) -> impl Iterator<Item = &SolverRun> {
+        std::iter::once(&self.main).chain(&self.checks)
+    }
+}
+
+/// What to tell the observer between the run's stages.
+pub trait Stage: Progress {
+    /// A stage of the run begins.
+    fn stage(&mut self, what: &str);
+}
+
+/// Run the job's computations on `problem`.
+pub fn run_mounts<'a>(
+    study: &'a Study,
+    problem: &'a Problem,
+    progress: &mut dyn Stage,
+) -> Result<MountsRun<'a>, JobError> {
+    let ev = Evaluator::new(crate::optimise::DesignSpace::new(study.baseline(), problem));
+    let as_built = ev.evaluate(&ev.space.as_built())?;
+    let main = SolverRun {
+        algorithm: problem.method.algorithm,
+        outcome: run(&ev, problem.method.algorithm, progress)?,
+    };
+    let mut checks = Vec::new();
+    for &algorithm in &problem.method.cross_checks {
+        progress.stage(&format!("cross-check: {}", algorithm.name()));
+        let outcome = run(&ev, algorithm, progress)?;
+        checks.push(SolverRun { algorithm, outcome });
+    }
+    let best = &main.outcome.best;
+    let carpet = match &problem.carpet {
+        Some(c) => {
+            progress.stage("carpet");
+            Some(carpet(&ev, c, best, &as_built)?)
+        }
+        None => None,
+    };
+    let pareto = match &problem.pareto {
+        Some(p) => {
+            progress.stage("pareto front");
+            Some(pareto(&ev, p, &as_built, best)?)
+        }
+        None => None,
+    };
+    let objective_gradient = objective_gradient(&ev, best)?;
+    let (net, case) = ev.space.apply(&best.x);
+    let estimates = study
+        .decoupled
+        .iter()
+        .map(|e| decoupled(&net, &case, e))
+        .collect();
+    let den_hartog = match &study.den_hartog {
+        Some(dh) => Some(den_hartog(&ev, dh, &as_built, best)?),
+        None => None,
+    };
+    Ok(MountsRun {
+        study,
+        problem,
+        as_built,
+        checks,
+        objective_gradient,
+        estimates,
+        carpet,
+        pareto,
+        den_hartog,
+        summary: super::super::quantities(study)?.values,
+        main,
+    })
+}
+
+/// ∂objective/∂x at `best`, per physical unit: the unit-cube gradient over dx/du.
+fn objective_gradient(ev: &Evaluator, best: &Evaluation) -> Result<Vec<f64>, JobError> {
+    let grads = gradients(ev, best)?;
+    let dxdu = ev.space.dx_du(&best.x);
+    Ok(grads.objective.first().map_or(vec![0.0; dxdu.len()], |g| {
+        g.iter().zip(&dxdu).map(|(g, d)| g / d).collect()
+    }))
+}
+
+fn carpet(
+    ev: &Evaluator,
+    c: &Carpet,
+    best: &Evaluation,
+    as_built: &Evaluation,
+) -> Result<CarpetRun, JobError> {
+    let evaluations = sweep::carpet(ev, &best.x, c.x, c.y, c.resolution)?;
+    let ub = ev.space.to_unit(&best.x);
+    let ua = ev.space.to_unit(&as_built.x);
+    Ok(CarpetRun {
+        spec: c.clone(),
+        evaluations,
+        optimum_unit: (ub[c.x], ub[c.y]),
+        as_built_unit: (ua[c.x].clamp(0.0, 1.0), ua[c.y].clamp(0.0, 1.0)),
+    })
+}
+
+fn pareto(
+    ev: &Evaluator,
+    p: &Pareto,
+    as_built: &Evaluation,
+    best: &Evaluation,
+) -> Result<ParetoRun, JobError> {
+    let (front, all) = sweep::pareto_front(ev, p, &[as_built.x.clone(), best.x.clone()])?;
+    let knee = sweep::knee(&front).cloned();
+    let variables = &ev.space.problem.variables;
+    let grid = if variables.iter().all(|v| v.values.is_some()) {
+        let lists: Vec<Vec<f64>> = variables
+            .iter()
+            .map(|v| v.values.clone().unwrap_or_default())
+            .collect();
+        let combos = sweep::combinations(&lists);
+        let least = |m: &Measure| -> Result<Vec<f64>, JobError> {
+            let mut best = (0, f64::NAN);
+            for (i, x) in combos.iter().enumerate() {
+                let v = ev.measure(x, m)?.value;
+                // The first least value, as a stable argmin.
+                if i == 0 || v.total_cmp(&best.1).is_lt() {
+                    best = (i, v);
+                }
+            }
+            Ok(combos[best.0].clone())
+        };
+        Some(GridOptima {
+            comfort: least(&p.comfort)?,
+            safety: least(&p.safety)?,
+        })
+    } else {
+        None
+    };
+    Ok(ParetoRun {
+        spec: p.clone(),
+        front,
+        all,
+        knee,
+        grid,
+    })
+}
+
+/// Den Hartog's formulas for the study's network and design case, and the objective at the
+/// formulas' design where the variables set the absorber's stiffness and damping.
+fn den_hartog(
+    ev: &Evaluator,
+    dh: &crate::analysis::den_hartog::DenHartog,
+    as_built: &Evaluation,
+    best: &Evaluation,
+) -> Result<DenHartogRun, JobError> {
+    let net = ev.space.baseline.network;
+    let formulas = dh.optimum(net, ev.space.base_case());
+    let mut x = as_built.x.clone();
+    let mut set = 0;
+    for (i, v) in ev.space.problem.variables.iter().enumerate() {
+        match &v.target {
+            Target::Path(ParameterPath::Stiffness(c)) if *c == dh.absorber_spring => {
+                x[i] = formulas.optimum_stiffness;
+                set += 1;
+            }
+            Target::Damping(cs) if cs == &[dh.absorber_spring] => {
+                x[i] = formulas.optimum_rate;
+                set += 1;
+            }
+            _ => {}
+        }
+    }
+    let objective_at_formulas = if set == 2 {
+        Some(ev.evaluate(&x)?.objective.value)
+    } else {
+        None
+    };
+    let (net_opt, case_opt) = ev.space.apply(&best.x);
+    Ok(DenHartogRun {
+        formulas,
+        objective_at_formulas,
+        absorber_mass: net.bodies[dh.absorber].mass(),
+        built_stiffness: net.connectors[dh.absorber_spring].stiffness,
+        optimum_stiffness: net_opt.connectors[dh.absorber_spring].stiffness,
+        optimum_rate: case_opt.rates[dh.absorber_spring].rate,
+    })
+}
