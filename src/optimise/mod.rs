@@ -13,54 +13,51 @@
 //! let src = r#"
 //! [study]
 //! name = "quarter car"
-//! units = "lbf-in-s"
+//! units = "imperial"
 //!
 //! [[bodies]]
-//! name = "body"
+//! name = "sprung"
 //! kind = "point"
-//! mass = 2.0
+//! mass = 1.33
 //!
 //! [[bodies]]
-//! name = "axle"
+//! name = "unsprung"
 //! kind = "point"
-//! mass = 0.2
+//! mass = 0.133
 //!
 //! [[connectors]]
 //! name = "suspension"
-//! from = "body"
-//! to = "axle"
-//! stiffness = 100.0
-//! damping = 3.0
+//! from = "sprung"
+//! to = "unsprung"
+//! stiffness = 100
+//! damping = 10
 //!
 //! [[connectors]]
 //! name = "tyre"
-//! from = "axle"
+//! from = "unsprung"
 //! to = "ground"
-//! stiffness = 1000.0
+//! stiffness = 1000
+//! damping = 5
 //!
-//! [load]
-//! at = "axle"
-//! amplitude = 1.0
+//! [excitation]
+//! force = 500
+//! body = "unsprung"
 //!
 //! [[outputs]]
-//! name = "body_z"
-//! body = "body"
-//! quantity = "acceleration"
+//! name = "body_acceleration"
+//! body = "sprung"
 //!
 //! [[variables]]
-//! name = "suspension_damping"
+//! name = "suspension_rate"
 //! target = "damping"
 //! connectors = ["suspension"]
 //! lower = 0.5
-//! upper = 20.0
+//! upper = 40
 //! scale = "log"
 //!
 //! [objective]
-//! output = "body_z"
-//! band_hz = [0.5, 30.0]
-//!
-//! [method]
-//! algorithm = "sqp"
+//! output = "body_acceleration"
+//! band_hz = [0.1, 20]
 //! "#;
 //! let study = shake::study::Study::from_str("inline.toml".as_ref(), src).unwrap();
 //! let problem = study.optimisation.as_ref().unwrap();
