@@ -16,7 +16,9 @@ fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
 
 #[test]
 fn optimise_imports_neither_study_nor_commands() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src").join("optimise");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("src")
+        .join("optimise");
     let mut files = Vec::new();
     rust_files(&root, &mut files);
     assert!(!files.is_empty());
@@ -27,7 +29,12 @@ fn optimise_imports_neither_study_nor_commands() {
             if code.starts_with("//") {
                 continue;
             }
-            for higher in ["crate::study", "crate::commands", "shake::study", "super::super"] {
+            for higher in [
+                "crate::study",
+                "crate::commands",
+                "shake::study",
+                "super::super",
+            ] {
                 assert!(
                     !code.contains(higher),
                     "{}:{}: `{higher}` in the optimise layer: {line}",

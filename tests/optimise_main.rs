@@ -151,7 +151,8 @@ fn bad_optimisation_input_is_exit_2_and_writes_nothing() {
             "unknown_target",
             "target = \"damping\"\nconnectors = [\"engine_mounts\"]",
             "target = \"stiffnes\"\nconnectors = [\"engine_mounts\"]",
-            "unknown target `stiffnes`",
+            // serde lists the choices itself: the key, the value and every target.
+            "`target`: unknown variant `stiffnes`, expected one of `stiffness_scale`, `damping`, `added_damping`, `damping_factor`, `path`",
         ),
         (
             "unknown_path",
@@ -181,7 +182,7 @@ fn bad_optimisation_input_is_exit_2_and_writes_nothing() {
             "unknown_algorithm",
             "algorithm = \"sqp\"",
             "algorithm = \"newton\"",
-            "unknown algorithm `newton`",
+            "`algorithm`: unknown variant `newton`, expected one of `sqp`, `nelder-mead`, `particle-swarm`, `grid`",
         ),
     ] {
         let (code, err, out) = run_edited(name, from, to);

@@ -222,17 +222,6 @@ impl Algorithm {
             Algorithm::Grid => "grid",
         }
     }
-
-    /// The algorithm a study names (`sqp`, `nelder-mead`, `particle-swarm`, `grid`).
-    pub fn from_name(s: &str) -> Option<Algorithm> {
-        Some(match s {
-            "sqp" => Algorithm::Sqp,
-            "nelder-mead" => Algorithm::NelderMead,
-            "particle-swarm" => Algorithm::ParticleSwarm,
-            "grid" => Algorithm::Grid,
-            _ => return None,
-        })
-    }
 }
 
 /// Solver settings.

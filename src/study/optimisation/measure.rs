@@ -34,25 +34,10 @@ impl Context<'_> {
             },
             None => return self.err(0..0, key, "missing field `output`"),
         };
-        let kind = match m
+        let kind = m
             .measure
             .as_ref()
-            .map(|s| s.get_ref().as_str())
-            .unwrap_or("peak")
-        {
-            "peak" => MeasureKind::Peak,
-            "rms" => MeasureKind::Rms,
-            "weighted_rms" => MeasureKind::WeightedRms,
-            other => {
-                return self.err(
-                    m.measure.as_ref().map(span).unwrap_or(0..0),
-                    &format!("{key}.measure"),
-                    format!(
-                        "unknown measure `{other}`: expected \"peak\", \"rms\" or \"weighted_rms\""
-                    ),
-                )
-            }
-        };
+            .map_or(MeasureKind::Peak, |s| MeasureKind::from(*s.get_ref()));
         let weighting = match &m.weighting {
             None => crate::analysis::comfort::weighting::Weighting::Wk,
             Some(w) => crate::analysis::comfort::weighting::Weighting::parse(w.get_ref())

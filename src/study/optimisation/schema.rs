@@ -6,12 +6,84 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::derived::Operand;
+use crate::optimise::problem::{Algorithm, MeasureKind};
+
+/// `target` of a `[[variables]]` entry: what the variable drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum TargetSpec {
+    StiffnessScale,
+    Damping,
+    AddedDamping,
+    DampingFactor,
+    Path,
+}
+
+/// `scale` of a variable.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum ScaleSpec {
+    Linear,
+    Log,
+}
+
+/// `kind` of a `[[constraints]]` entry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum ConstraintKindSpec {
+    EngineTravel,
+    ConnectorDeflection,
+    TyreLoad,
+    Output,
+    DampingFactor,
+    Isolation,
+}
+
+/// `measure` of the objective or a Pareto axis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub(crate) enum MeasureKindSpec {
+    Peak,
+    Rms,
+    WeightedRms,
+}
+
+impl From<MeasureKindSpec> for MeasureKind {
+    fn from(m: MeasureKindSpec) -> Self {
+        match m {
+            MeasureKindSpec::Peak => MeasureKind::Peak,
+            MeasureKindSpec::Rms => MeasureKind::Rms,
+            MeasureKindSpec::WeightedRms => MeasureKind::WeightedRms,
+        }
+    }
+}
+
+/// `algorithm` and `cross_checks` of `[method]`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub(crate) enum AlgorithmSpec {
+    Sqp,
+    NelderMead,
+    ParticleSwarm,
+    Grid,
+}
+
+impl From<AlgorithmSpec> for Algorithm {
+    fn from(a: AlgorithmSpec) -> Self {
+        match a {
+            AlgorithmSpec::Sqp => Algorithm::Sqp,
+            AlgorithmSpec::NelderMead => Algorithm::NelderMead,
+            AlgorithmSpec::ParticleSwarm => Algorithm::ParticleSwarm,
+            AlgorithmSpec::Grid => Algorithm::Grid,
+        }
+    }
+}
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct VariableSpec {
     pub(crate) name: Spanned<String>,
-    pub(crate) target: Spanned<String>,
+    pub(crate) target: Spanned<TargetSpec>,
     #[serde(default)]
     pub(crate) connectors: Vec<Spanned<String>>,
     pub(crate) estimate: Option<Spanned<String>>,
@@ -19,7 +91,7 @@ pub(crate) struct VariableSpec {
     pub(crate) lower: Spanned<f64>,
     pub(crate) upper: Spanned<f64>,
     pub(crate) start: Option<Spanned<f64>>,
-    pub(crate) scale: Option<Spanned<String>>,
+    pub(crate) scale: Option<Spanned<ScaleSpec>>,
     pub(crate) values: Option<Spanned<Vec<f64>>>,
     pub(crate) as_built: Option<Spanned<f64>>,
     #[serde(default)]
@@ -30,7 +102,7 @@ pub(crate) struct VariableSpec {
 #[serde(deny_unknown_fields)]
 pub(crate) struct MeasureSpec {
     pub(crate) output: Option<Spanned<String>>,
-    pub(crate) measure: Option<Spanned<String>>,
+    pub(crate) measure: Option<Spanned<MeasureKindSpec>>,
     pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
     #[serde(default)]
     pub(crate) normalise: Option<Spanned<String>>,
@@ -59,7 +131,7 @@ pub(crate) type ObjectiveSpec = MeasureSpec;
 #[serde(deny_unknown_fields)]
 pub(crate) struct ConstraintSpec {
     pub(crate) name: Spanned<String>,
-    pub(crate) kind: Spanned<String>,
+    pub(crate) kind: Spanned<ConstraintKindSpec>,
     #[serde(default)]
     pub(crate) connectors: Vec<Spanned<String>>,
     pub(crate) output: Option<Spanned<String>>,
@@ -75,12 +147,12 @@ pub(crate) struct ConstraintSpec {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct MethodSpec {
-    pub(crate) algorithm: Option<Spanned<String>>,
+    pub(crate) algorithm: Option<Spanned<AlgorithmSpec>>,
     pub(crate) tolerance: Option<Spanned<f64>>,
     pub(crate) max_iterations: Option<Spanned<i64>>,
     pub(crate) seed: Option<Spanned<i64>>,
     #[serde(default)]
-    pub(crate) cross_checks: Vec<Spanned<String>>,
+    pub(crate) cross_checks: Vec<Spanned<AlgorithmSpec>>,
 }
 
 #[derive(Debug, Deserialize)]

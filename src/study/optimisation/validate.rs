@@ -5,7 +5,9 @@ use std::collections::HashSet;
 
 use toml::Spanned;
 
-use super::schema::{ConstraintSpec, RawOptimisation, VariableSpec};
+use super::schema::{
+    ConstraintKindSpec, ConstraintSpec, RawOptimisation, ScaleSpec, TargetSpec, VariableSpec,
+};
 use super::{span, Context, Result};
 use crate::model::Probe;
 use crate::optimise::problem::{
@@ -17,35 +19,54 @@ impl Context<'_> {
     fn variable(&self, v: &VariableSpec) -> Result<Variable> {
         let key = format!("variables.{}", v.name.get_ref());
         let at = span(&v.target);
-        let target = match v.target.get_ref().as_str() {
-            "stiffness_scale" => Target::StiffnessScale(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
-            "damping" => Target::Damping(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
-            "added_damping" => Target::AddedDamping(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?),
-            "damping_factor" => {
+        let target = match v.target.get_ref() {
+            TargetSpec::StiffnessScale => Target::StiffnessScale(self.connectors(
+                &v.connectors,
+                at,
+                &format!("{key}.connectors"),
+            )?),
+            TargetSpec::Damping => {
+                Target::Damping(self.connectors(&v.connectors, at, &format!("{key}.connectors"))?)
+            }
+            TargetSpec::AddedDamping => Target::AddedDamping(self.connectors(
+                &v.connectors,
+                at,
+                &format!("{key}.connectors"),
+            )?),
+            TargetSpec::DampingFactor => {
                 let Some(e) = &v.estimate else {
-                    return self.err(at, &key, "target \"damping_factor\" needs `estimate` (a [[decoupled]] name)");
+                    return self.err(
+                        at,
+                        &key,
+                        "target \"damping_factor\" needs `estimate` (a [[decoupled]] name)",
+                    );
                 };
                 let estimate = self.estimate(e, &format!("{key}.estimate"))?;
-                let connectors = self.connectors(&v.connectors, at, &format!("{key}.connectors"))?;
+                let connectors =
+                    self.connectors(&v.connectors, at, &format!("{key}.connectors"))?;
                 for (c, n) in connectors.iter().zip(&v.connectors) {
                     if !self.decoupled[estimate].connectors.contains(c) {
-                        return self.err(span(n), &format!("{key}.connectors"), format!("`{}` is not one of estimate `{}`'s connectors", n.get_ref(), self.decoupled[estimate].name));
+                        return self.err(
+                            span(n),
+                            &format!("{key}.connectors"),
+                            format!(
+                                "`{}` is not one of estimate `{}`'s connectors",
+                                n.get_ref(),
+                                self.decoupled[estimate].name
+                            ),
+                        );
                     }
                 }
-                Target::DampingFactor { estimate, connectors }
+                Target::DampingFactor {
+                    estimate,
+                    connectors,
+                }
             }
-            "path" => {
+            TargetSpec::Path => {
                 let Some(p) = &v.path else {
                     return self.err(at, &key, "target \"path\" needs `path`");
                 };
                 Target::Path(self.path(p, &format!("{key}.path"))?)
-            }
-            other => {
-                return self.err(
-                    at,
-                    &format!("{key}.target"),
-                    format!("unknown target `{other}`: expected stiffness_scale, damping, added_damping, damping_factor or path"),
-                )
             }
         };
         let lower = *v.lower.get_ref();
@@ -64,14 +85,9 @@ impl Context<'_> {
                 format!("inverted bounds: lower {lower} is not below upper {upper}"),
             );
         }
-        let log = match v
-            .scale
-            .as_ref()
-            .map(|s| s.get_ref().as_str())
-            .unwrap_or("linear")
-        {
-            "linear" => false,
-            "log" => {
+        let log = match v.scale.as_ref().map_or(ScaleSpec::Linear, |s| *s.get_ref()) {
+            ScaleSpec::Linear => false,
+            ScaleSpec::Log => {
                 if lower <= 0.0 {
                     return self.err(
                         span(&v.lower),
@@ -80,13 +96,6 @@ impl Context<'_> {
                     );
                 }
                 true
-            }
-            other => {
-                return self.err(
-                    v.scale.as_ref().map(span).unwrap_or(0..0),
-                    &format!("{key}.scale"),
-                    format!("unknown scale `{other}`: expected \"linear\" or \"log\""),
-                )
             }
         };
         let start = match &v.start {
@@ -175,18 +184,26 @@ impl Context<'_> {
             }
             Ok(l)
         };
-        match c.kind.get_ref().as_str() {
-            "engine_travel" | "connector_deflection" | "tyre_load" => {
-                let connectors = self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
+        let kind = *c.kind.get_ref();
+        match kind {
+            ConstraintKindSpec::EngineTravel
+            | ConstraintKindSpec::ConnectorDeflection
+            | ConstraintKindSpec::TyreLoad => {
+                let connectors =
+                    self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
                 let band_hz = band(c)?;
                 let limit = positive_limit(c)?;
-                let force = c.kind.get_ref() == "tyre_load";
+                let force = kind == ConstraintKindSpec::TyreLoad;
                 Ok(connectors
                     .iter()
                     .map(|&j| {
                         let conn = &self.network.connectors[j];
                         Constraint {
-                            name: if connectors.len() == 1 { name.clone() } else { format!("{name}.{}", conn.name) },
+                            name: if connectors.len() == 1 {
+                                name.clone()
+                            } else {
+                                format!("{name}.{}", conn.name)
+                            },
                             kind: ConstraintKind::Response {
                                 probe: Probe {
                                     name: format!("{}_deflection", conn.name),
@@ -201,7 +218,7 @@ impl Context<'_> {
                     })
                     .collect())
             }
-            "output" => {
+            ConstraintKindSpec::Output => {
                 let Some(o) = &c.output else {
                     return self.err(span(&c.kind), &key, "missing field `output`");
                 };
@@ -216,7 +233,7 @@ impl Context<'_> {
                     },
                 }])
             }
-            "damping_factor" => {
+            ConstraintKindSpec::DampingFactor => {
                 let Some(e) = &c.estimate else {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
@@ -228,45 +245,43 @@ impl Context<'_> {
                 }
                 if let (Some(a), Some(b)) = (min, max) {
                     if a >= b {
-                        return self.err(c.min.as_ref().map(span).unwrap_or(0..0), &format!("{key}.min"), format!("inverted range: min {a} ≥ max {b}"));
+                        return self.err(
+                            c.min.as_ref().map(span).unwrap_or(0..0),
+                            &format!("{key}.min"),
+                            format!("inverted range: min {a} ≥ max {b}"),
+                        );
                     }
                 }
-                Ok(vec![Constraint { name, kind: ConstraintKind::DampingFactor { estimate, min, max } }])
+                Ok(vec![Constraint {
+                    name,
+                    kind: ConstraintKind::DampingFactor { estimate, min, max },
+                }])
             }
-            "isolation" => {
+            ConstraintKindSpec::Isolation => {
                 let Some(e) = &c.estimate else {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
                 let estimate = self.estimate(e, &format!("{key}.estimate"))?;
                 let idle_hz = need(&c.idle_hz, "idle_hz")?;
-                let ratio = c.ratio.as_ref().map(|_| need(&c.ratio, "ratio")).transpose()?.unwrap_or(0.7);
+                let ratio = c
+                    .ratio
+                    .as_ref()
+                    .map(|_| need(&c.ratio, "ratio"))
+                    .transpose()?
+                    .unwrap_or(0.7);
                 if idle_hz <= 0.0 || ratio <= 0.0 {
                     return self.err(span(&c.kind), &key, "idle_hz and ratio must be > 0");
                 }
-                Ok(vec![Constraint { name, kind: ConstraintKind::Isolation { estimate, idle_hz, ratio } }])
+                Ok(vec![Constraint {
+                    name,
+                    kind: ConstraintKind::Isolation {
+                        estimate,
+                        idle_hz,
+                        ratio,
+                    },
+                }])
             }
-            other => self.err(
-                span(&c.kind),
-                &format!("{key}.kind"),
-                format!("unknown constraint kind `{other}`: expected engine_travel, connector_deflection, tyre_load, output, damping_factor or isolation"),
-            ),
         }
-    }
-
-    fn algorithm(&self, s: &Spanned<String>, key: &str) -> Result<Algorithm> {
-        Algorithm::from_name(s.get_ref()).map_or_else(
-            || {
-                self.err(
-                    span(s),
-                    key,
-                    format!(
-                        "unknown algorithm `{}`: expected sqp, nelder-mead, particle-swarm or grid",
-                        s.get_ref()
-                    ),
-                )
-            },
-            Ok,
-        )
     }
 
     fn variable_ref(&self, vars: &[Variable], s: &Spanned<String>, key: &str) -> Result<usize> {
@@ -354,7 +369,7 @@ impl Context<'_> {
         let method = match raw.method {
             Some(m) => {
                 let algorithm = match &m.algorithm {
-                    Some(a) => self.algorithm(a, "method.algorithm")?,
+                    Some(a) => Algorithm::from(*a.get_ref()),
                     None => Algorithm::Sqp,
                 };
                 let tolerance = match &m.tolerance {
@@ -383,8 +398,8 @@ impl Context<'_> {
                 let cross_checks = m
                     .cross_checks
                     .iter()
-                    .map(|c| self.algorithm(c, "method.cross_checks"))
-                    .collect::<Result<Vec<_>>>()?;
+                    .map(|c| Algorithm::from(*c.get_ref()))
+                    .collect();
                 Method {
                     algorithm,
                     tolerance,
