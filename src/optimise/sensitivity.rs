@@ -138,6 +138,70 @@ pub fn magnitude_gradient(
     Ok((mag, dh.iter().map(|g| (h.conj() * g).re / mag).collect()))
 }
 
+/// The road-ride r.m.s. sums several load cases: its gradient by central differences on the
+/// unit cube (step 10⁻⁵, one-sided at the bounds; 0 where a neighbour is singular).
+fn road_objective_gradient(ev: &Evaluator, u: &[f64]) -> Vec<f64> {
+    (0..u.len())
+        .map(|j| {
+            let (mut up, mut um) = (u.to_vec(), u.to_vec());
+            up[j] = (u[j] + 1e-5).min(1.0);
+            um[j] = (u[j] - 1e-5).max(0.0);
+            let vp = ev
+                .evaluate(&ev.space.to_physical(&up))
+                .map(|e| e.objective.value);
+            let vm = ev
+                .evaluate(&ev.space.to_physical(&um))
+                .map(|e| e.objective.value);
+            match (vp, vm) {
+                (Ok(p), Ok(m)) => (p - m) / (up[j] - um[j]),
+                _ => 0.0,
+            }
+        })
+        .collect()
+}
+
+/// d RMS = (1/RMS) · mean(a · da) with the same Simpson weights as the value, from the
+/// gradients of |H| at each quadrature point.
+fn rms_gradient(eval: &Evaluation, point_gradients: &[Vec<f64>], n: usize) -> Vec<f64> {
+    let pts = &eval.objective.points;
+    let m = pts.len();
+    let mut g = vec![0.0; n];
+    for (i, (p, gi)) in pts.iter().zip(point_gradients).enumerate() {
+        let w = if i == 0 || i == m - 1 {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        for j in 0..n {
+            g[j] += w * p.1 * gi[j];
+        }
+    }
+    let norm = 3.0 * (m - 1) as f64 * eval.objective.value;
+    g.iter().map(|v| v / norm).collect()
+}
+
+/// A scalar constraint's gradient: central differences on the unit cube of the decoupled
+/// estimate alone (no frequency response is solved).
+fn scalar_constraint_gradient(ev: &Evaluator, u: &[f64], index: usize) -> Vec<f64> {
+    (0..u.len())
+        .map(|j| {
+            let (mut up, mut um) = (u.to_vec(), u.to_vec());
+            up[j] = (u[j] + 1e-6).min(1.0);
+            um[j] = (u[j] - 1e-6).max(0.0);
+            let value = |u: &[f64]| {
+                ev.scalar_constraint_at(&ev.space.to_physical(u), index)
+                    .map(|c| c.normalised)
+            };
+            match (value(&up), value(&um)) {
+                (Some(p), Some(m)) => (p - m) / (up[j] - um[j]),
+                _ => 0.0,
+            }
+        })
+        .collect()
+}
+
 /// Gradients of everything the SLP linearises at `eval`.
 pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, SingularAt> {
     let x = &eval.x;
@@ -180,47 +244,12 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let om = &problem.objective.measure;
     let u = ev.space.to_unit(x);
     let mut objective = if om.road.is_some() {
-        // The road-ride r.m.s. sums several load cases; central differences on the unit cube.
-        let g: Vec<f64> = (0..n)
-            .map(|j| {
-                let (mut up, mut um) = (u.clone(), u.clone());
-                up[j] = (u[j] + 1e-5).min(1.0);
-                um[j] = (u[j] - 1e-5).max(0.0);
-                let vp = ev
-                    .evaluate(&ev.space.to_physical(&up))
-                    .map(|e| e.objective.value);
-                let vm = ev
-                    .evaluate(&ev.space.to_physical(&um))
-                    .map(|e| e.objective.value);
-                match (vp, vm) {
-                    (Ok(p), Ok(m)) => (p - m) / (up[j] - um[j]),
-                    _ => 0.0,
-                }
-            })
-            .collect();
-        vec![g]
+        vec![road_objective_gradient(ev, &u)]
     } else {
         point_grads(0, &eval.objective.points, 1.0, om.normalise_static)?
     };
     if om.kind == MeasureKind::Rms {
-        // d RMS = (1/RMS) · mean(a · da) with the same Simpson weights as the value.
-        let pts = &eval.objective.points;
-        let m = pts.len();
-        let mut g = vec![0.0; n];
-        for (i, (p, gi)) in pts.iter().zip(&objective).enumerate() {
-            let w = if i == 0 || i == m - 1 {
-                1.0
-            } else if i % 2 == 1 {
-                4.0
-            } else {
-                2.0
-            };
-            for j in 0..n {
-                g[j] += w * p.1 * gi[j];
-            }
-        }
-        let norm = 3.0 * (m - 1) as f64 * eval.objective.value;
-        objective = vec![g.iter().map(|v| v / norm).collect()];
+        objective = vec![rms_gradient(eval, &objective, n)];
     }
     let mut constraints = Vec::with_capacity(problem.constraints.len());
     let mut probe = 1;
@@ -237,25 +266,8 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                 constraints.push(g);
             }
             _ => {
-                // Scalar constraints: central differences on the unit cube of the decoupled
-                // estimate alone (no FRF involved, so no frequency response is solved).
                 let idx = constraints.len();
-                let g: Vec<f64> = (0..n)
-                    .map(|j| {
-                        let (mut up, mut um) = (u.clone(), u.clone());
-                        up[j] = (u[j] + 1e-6).min(1.0);
-                        um[j] = (u[j] - 1e-6).max(0.0);
-                        let value = |u: &[f64]| {
-                            ev.scalar_constraint_at(&ev.space.to_physical(u), idx)
-                                .map(|c| c.normalised)
-                        };
-                        match (value(&up), value(&um)) {
-                            (Some(p), Some(m)) => (p - m) / (up[j] - um[j]),
-                            _ => 0.0,
-                        }
-                    })
-                    .collect();
-                constraints.push(vec![g]);
+                constraints.push(vec![scalar_constraint_gradient(ev, &u, idx)]);
             }
         }
     }

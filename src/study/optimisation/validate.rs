@@ -16,10 +16,9 @@ use crate::optimise::problem::{
 };
 
 impl Context<'_> {
-    fn variable(&self, v: &VariableSpec) -> Result<Variable> {
-        let key = format!("variables.{}", v.name.get_ref());
+    fn target(&self, v: &VariableSpec, key: &str) -> Result<Target> {
         let at = span(&v.target);
-        let target = match v.target.get_ref() {
+        Ok(match v.target.get_ref() {
             TargetSpec::StiffnessScale => Target::StiffnessScale(self.connectors(
                 &v.connectors,
                 at,
@@ -37,7 +36,7 @@ impl Context<'_> {
                 let Some(e) = &v.estimate else {
                     return self.err(
                         at,
-                        &key,
+                        key,
                         "target \"damping_factor\" needs `estimate` (a [[decoupled]] name)",
                     );
                 };
@@ -64,11 +63,16 @@ impl Context<'_> {
             }
             TargetSpec::Path => {
                 let Some(p) = &v.path else {
-                    return self.err(at, &key, "target \"path\" needs `path`");
+                    return self.err(at, key, "target \"path\" needs `path`");
                 };
                 Target::Path(self.path(p, &format!("{key}.path"))?)
             }
-        };
+        })
+    }
+
+    fn variable(&self, v: &VariableSpec) -> Result<Variable> {
+        let key = format!("variables.{}", v.name.get_ref());
+        let target = self.target(v, &key)?;
         let lower = *v.lower.get_ref();
         let upper = *v.upper.get_ref();
         if !lower.is_finite() || !upper.is_finite() {
@@ -153,71 +157,89 @@ impl Context<'_> {
         })
     }
 
+    /// A finite number field of constraint `c`.
+    fn need(
+        &self,
+        c: &ConstraintSpec,
+        key: &str,
+        v: &Option<Spanned<f64>>,
+        field: &str,
+    ) -> Result<f64> {
+        match v {
+            Some(x) if x.get_ref().is_finite() => Ok(*x.get_ref()),
+            Some(x) => self.err(
+                span(x),
+                &format!("{key}.{field}"),
+                "expected a finite number",
+            ),
+            None => self.err(span(&c.kind), key, format!("missing field `{field}`")),
+        }
+    }
+
+    fn constraint_band(&self, c: &ConstraintSpec, key: &str) -> Result<(f64, f64)> {
+        match &c.band_hz {
+            Some(b) => self.band(b, &format!("{key}.band_hz")),
+            None => self.err(span(&c.kind), key, "missing field `band_hz`"),
+        }
+    }
+
+    fn positive_limit(&self, c: &ConstraintSpec, key: &str) -> Result<f64> {
+        let l = self.need(c, key, &c.limit, "limit")?;
+        if l <= 0.0 {
+            return self.err(
+                c.limit.as_ref().map(span).unwrap_or(0..0),
+                &format!("{key}.limit"),
+                "the limit must be > 0",
+            );
+        }
+        Ok(l)
+    }
+
+    /// Engine travel, connector deflection or tyre load: one response constraint per listed
+    /// connector, on its deflection (× its rate for a tyre load).
+    fn deflection_constraints(
+        &self,
+        c: &ConstraintSpec,
+        key: &str,
+        name: &str,
+    ) -> Result<Vec<Constraint>> {
+        let connectors =
+            self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
+        let band_hz = self.constraint_band(c, key)?;
+        let limit = self.positive_limit(c, key)?;
+        let force = *c.kind.get_ref() == ConstraintKindSpec::TyreLoad;
+        Ok(connectors
+            .iter()
+            .map(|&j| {
+                let conn = &self.network.connectors[j];
+                Constraint {
+                    name: if connectors.len() == 1 {
+                        name.to_string()
+                    } else {
+                        format!("{name}.{}", conn.name)
+                    },
+                    kind: ConstraintKind::Response {
+                        probe: Probe {
+                            name: format!("{}_deflection", conn.name),
+                            target: crate::model::ProbeTarget::Relative(conn.a, conn.b),
+                            quantity: crate::model::Quantity::Displacement,
+                        },
+                        factor: if force { conn.stiffness } else { 1.0 },
+                        band_hz,
+                        limit,
+                    },
+                }
+            })
+            .collect())
+    }
+
     fn constraint(&self, c: &ConstraintSpec) -> Result<Vec<Constraint>> {
         let name = c.name.get_ref().clone();
         let key = format!("constraints.{name}");
-        let need = |v: &Option<Spanned<f64>>, field: &str| -> Result<f64> {
-            match v {
-                Some(x) if x.get_ref().is_finite() => Ok(*x.get_ref()),
-                Some(x) => self.err(
-                    span(x),
-                    &format!("{key}.{field}"),
-                    "expected a finite number",
-                ),
-                None => self.err(span(&c.kind), &key, format!("missing field `{field}`")),
-            }
-        };
-        let band = |c: &ConstraintSpec| -> Result<(f64, f64)> {
-            match &c.band_hz {
-                Some(b) => self.band(b, &format!("{key}.band_hz")),
-                None => self.err(span(&c.kind), &key, "missing field `band_hz`"),
-            }
-        };
-        let positive_limit = |c: &ConstraintSpec| -> Result<f64> {
-            let l = need(&c.limit, "limit")?;
-            if l <= 0.0 {
-                return self.err(
-                    c.limit.as_ref().map(span).unwrap_or(0..0),
-                    &format!("{key}.limit"),
-                    "the limit must be > 0",
-                );
-            }
-            Ok(l)
-        };
-        let kind = *c.kind.get_ref();
-        match kind {
+        match *c.kind.get_ref() {
             ConstraintKindSpec::EngineTravel
             | ConstraintKindSpec::ConnectorDeflection
-            | ConstraintKindSpec::TyreLoad => {
-                let connectors =
-                    self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
-                let band_hz = band(c)?;
-                let limit = positive_limit(c)?;
-                let force = kind == ConstraintKindSpec::TyreLoad;
-                Ok(connectors
-                    .iter()
-                    .map(|&j| {
-                        let conn = &self.network.connectors[j];
-                        Constraint {
-                            name: if connectors.len() == 1 {
-                                name.clone()
-                            } else {
-                                format!("{name}.{}", conn.name)
-                            },
-                            kind: ConstraintKind::Response {
-                                probe: Probe {
-                                    name: format!("{}_deflection", conn.name),
-                                    target: crate::model::ProbeTarget::Relative(conn.a, conn.b),
-                                    quantity: crate::model::Quantity::Displacement,
-                                },
-                                factor: if force { conn.stiffness } else { 1.0 },
-                                band_hz,
-                                limit,
-                            },
-                        }
-                    })
-                    .collect())
-            }
+            | ConstraintKindSpec::TyreLoad => self.deflection_constraints(c, &key, &name),
             ConstraintKindSpec::Output => {
                 let Some(o) = &c.output else {
                     return self.err(span(&c.kind), &key, "missing field `output`");
@@ -228,8 +250,8 @@ impl Context<'_> {
                     kind: ConstraintKind::Response {
                         probe: self.outputs[output].clone(),
                         factor: 1.0,
-                        band_hz: band(c)?,
-                        limit: positive_limit(c)?,
+                        band_hz: self.constraint_band(c, &key)?,
+                        limit: self.positive_limit(c, &key)?,
                     },
                 }])
             }
@@ -238,8 +260,16 @@ impl Context<'_> {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
                 let estimate = self.estimate(e, &format!("{key}.estimate"))?;
-                let min = c.min.as_ref().map(|_| need(&c.min, "min")).transpose()?;
-                let max = c.max.as_ref().map(|_| need(&c.max, "max")).transpose()?;
+                let min = c
+                    .min
+                    .as_ref()
+                    .map(|_| self.need(c, &key, &c.min, "min"))
+                    .transpose()?;
+                let max = c
+                    .max
+                    .as_ref()
+                    .map(|_| self.need(c, &key, &c.max, "max"))
+                    .transpose()?;
                 if min.is_none() && max.is_none() {
                     return self.err(span(&c.kind), &key, "give `min`, `max` or both");
                 }
@@ -262,11 +292,11 @@ impl Context<'_> {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
                 let estimate = self.estimate(e, &format!("{key}.estimate"))?;
-                let idle_hz = need(&c.idle_hz, "idle_hz")?;
+                let idle_hz = self.need(c, &key, &c.idle_hz, "idle_hz")?;
                 let ratio = c
                     .ratio
                     .as_ref()
-                    .map(|_| need(&c.ratio, "ratio"))
+                    .map(|_| self.need(c, &key, &c.ratio, "ratio"))
                     .transpose()?
                     .unwrap_or(0.7);
                 if idle_hz <= 0.0 || ratio <= 0.0 {
@@ -293,33 +323,7 @@ impl Context<'_> {
             )
     }
 
-    pub(in crate::study) fn validate(&self, raw: &RawOptimisation) -> Result<Option<Problem>> {
-        if raw.variables.is_empty() {
-            if raw.objective.is_some()
-                || !raw.constraints.is_empty()
-                || raw.carpet.is_some()
-                || raw.pareto.is_some()
-            {
-                return self.err(
-                    0..0,
-                    "variables",
-                    "an optimisation needs at least one [[variables]] entry",
-                );
-            }
-            return Ok(None);
-        }
-        let mut seen = HashSet::new();
-        let mut variables = Vec::new();
-        for (i, v) in raw.variables.iter().enumerate() {
-            if !seen.insert(v.name.get_ref().clone()) {
-                return self.err(
-                    span(&v.name),
-                    &format!("variables[{i}].name"),
-                    format!("`{}` is defined twice", v.name.get_ref()),
-                );
-            }
-            variables.push(self.variable(v)?);
-        }
+    fn objective(&self, raw: &RawOptimisation) -> Result<Objective> {
         let Some(obj) = raw.objective else {
             return self.err(
                 0..0,
@@ -350,23 +354,14 @@ impl Context<'_> {
                 )?,
             None => self.summary_case,
         };
-        let objective = Objective {
+        Ok(Objective {
             measure: self.measure(obj, "objective")?,
             case,
-        };
-        let mut seen = HashSet::new();
-        let mut constraints = Vec::new();
-        for c in raw.constraints {
-            if !seen.insert(c.name.get_ref().clone()) {
-                return self.err(
-                    span(&c.name),
-                    "constraints.name",
-                    format!("`{}` is defined twice", c.name.get_ref()),
-                );
-            }
-            constraints.extend(self.constraint(c)?);
-        }
-        let method = match raw.method {
+        })
+    }
+
+    fn method(&self, raw: &RawOptimisation) -> Result<Method> {
+        Ok(match raw.method {
             Some(m) => {
                 let algorithm = match &m.algorithm {
                     Some(a) => Algorithm::from(*a.get_ref()),
@@ -415,24 +410,14 @@ impl Context<'_> {
                 seed: 1968,
                 cross_checks: Vec::new(),
             },
-        };
-        if method.algorithm == Algorithm::Grid || method.cross_checks.contains(&Algorithm::Grid) {
-            if let Some((i, _)) = variables
-                .iter()
-                .enumerate()
-                .find(|(_, v)| v.values.is_none())
-            {
-                return self.err(
-                    span(&raw.variables[i].name),
-                    &format!("variables.{}.values", variables[i].name),
-                    "the grid method needs `values` on every variable",
-                );
-            }
-        }
-        let carpet = match raw.carpet {
+        })
+    }
+
+    fn carpet(&self, raw: &RawOptimisation, variables: &[Variable]) -> Result<Option<Carpet>> {
+        Ok(match raw.carpet {
             Some(c) => {
-                let x = self.variable_ref(&variables, &c.x, "carpet.x")?;
-                let y = self.variable_ref(&variables, &c.y, "carpet.y")?;
+                let x = self.variable_ref(variables, &c.x, "carpet.x")?;
+                let y = self.variable_ref(variables, &c.y, "carpet.y")?;
                 if x == y {
                     return self.err(
                         span(&c.y),
@@ -454,8 +439,11 @@ impl Context<'_> {
                 Some(Carpet { x, y, resolution })
             }
             None => None,
-        };
-        let pareto = match raw.pareto {
+        })
+    }
+
+    fn pareto(&self, raw: &RawOptimisation) -> Result<Option<Pareto>> {
+        Ok(match raw.pareto {
             Some(p) => {
                 let points = match &p.points {
                     Some(n) if (2..=2000).contains(n.get_ref()) => *n.get_ref() as usize,
@@ -471,7 +459,65 @@ impl Context<'_> {
                 })
             }
             None => None,
-        };
+        })
+    }
+
+    pub(in crate::study) fn validate(&self, raw: &RawOptimisation) -> Result<Option<Problem>> {
+        if raw.variables.is_empty() {
+            if raw.objective.is_some()
+                || !raw.constraints.is_empty()
+                || raw.carpet.is_some()
+                || raw.pareto.is_some()
+            {
+                return self.err(
+                    0..0,
+                    "variables",
+                    "an optimisation needs at least one [[variables]] entry",
+                );
+            }
+            return Ok(None);
+        }
+        let mut seen = HashSet::new();
+        let mut variables = Vec::new();
+        for (i, v) in raw.variables.iter().enumerate() {
+            if !seen.insert(v.name.get_ref().clone()) {
+                return self.err(
+                    span(&v.name),
+                    &format!("variables[{i}].name"),
+                    format!("`{}` is defined twice", v.name.get_ref()),
+                );
+            }
+            variables.push(self.variable(v)?);
+        }
+        let objective = self.objective(raw)?;
+        let mut seen = HashSet::new();
+        let mut constraints = Vec::new();
+        for c in raw.constraints {
+            if !seen.insert(c.name.get_ref().clone()) {
+                return self.err(
+                    span(&c.name),
+                    "constraints.name",
+                    format!("`{}` is defined twice", c.name.get_ref()),
+                );
+            }
+            constraints.extend(self.constraint(c)?);
+        }
+        let method = self.method(raw)?;
+        if method.algorithm == Algorithm::Grid || method.cross_checks.contains(&Algorithm::Grid) {
+            if let Some((i, _)) = variables
+                .iter()
+                .enumerate()
+                .find(|(_, v)| v.values.is_none())
+            {
+                return self.err(
+                    span(&raw.variables[i].name),
+                    &format!("variables.{}.values", variables[i].name),
+                    "the grid method needs `values` on every variable",
+                );
+            }
+        }
+        let carpet = self.carpet(raw, &variables)?;
+        let pareto = self.pareto(raw)?;
         Ok(Some(Problem {
             variables,
             objective,
