@@ -297,7 +297,9 @@ mod tests {
             vec![0, 0, 1, 2],
             vec![1.0, -1.0, -1.0, -1.0],
         );
-        (a, vec![1.0; m])
+        let mut b = vec![1.0, 1.0, 0.0, 0.0];
+        b.truncate(m);
+        (a, b)
     }
 
     #[test]
@@ -305,7 +307,8 @@ mod tests {
         let (a, b) = box_lp(4);
         match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1) {
             Subproblem::Solved(lp) => assert!(lp.model_merit.abs() < 1e-6, "{}", lp.model_merit),
-            _ => panic!("expected a solution"),
+            Subproblem::Unsolved(s) => panic!("unsolved: {s:?}"),
+            Subproblem::Failed(m) => panic!("failed: {m}"),
         }
     }
 

@@ -347,3 +347,46 @@ fn infeasible_text(r: &MountsRun, best: &Evaluation) -> String {
         sig(least, 4)
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimise::{Progress, Termination};
+
+    struct Quiet;
+
+    impl Progress for Quiet {
+        fn tick(&mut self, _: usize, _: f64) {}
+    }
+
+    impl super::super::run::Stage for Quiet {
+        fn stage(&mut self, _: &str) {}
+    }
+
+    #[test]
+    fn a_failed_subproblem_is_an_unmet_goal_with_the_best_point_written() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies")
+            .join("quarter_car_a3.toml");
+        let study = Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let problem = study.optimisation.as_ref().expect("an optimisation");
+        let mut r = super::super::run::run_mounts(&study, problem, &mut Quiet).unwrap();
+        let message = "clarabel: Bad input data: A and b incompatible dimensions";
+        r.main.outcome.termination = Termination::SubproblemFailed {
+            message: message.into(),
+        };
+        let out = render(&r).unwrap();
+        let why = out.unmet_goal.expect("exit 3");
+        assert!(
+            why.contains("subproblem failed") && why.contains(message),
+            "{why}"
+        );
+        let file = |name: &str| {
+            let (_, bytes) = out.files.iter().find(|(n, _)| n == name).expect(name);
+            String::from_utf8(bytes.clone()).unwrap()
+        };
+        assert!(file("optimum.csv").contains("converged,0,"));
+        let report = file("report.md");
+        assert!(report.contains("Goal not reached") && report.contains(message));
+    }
+}
