@@ -2,6 +2,10 @@
 //! peak (or band RMS) of a transfer function, scaled to an amplitude where it is a
 //! constraint (× force amplitude × factor); scalar constraints come from the decoupled
 //! estimates. Values only here; gradients are in [`super::sensitivity`].
+//!
+//! Neighbours: designs from [`super::design`] (network and case at x), the problem's
+//! measures from [`super::problem`], FRF engines and refined peaks from `analysis`; the
+//! solvers, sweeps and sensitivities call [`Evaluator`].
 
 use crate::analysis::decoupled::decoupled;
 use crate::analysis::decoupled::DecoupledEstimate;

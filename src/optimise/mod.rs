@@ -96,7 +96,7 @@ pub enum OptimiseError {
 }
 
 /// The solver `algorithm` names, with `method`'s settings.
-pub fn solver(algorithm: Algorithm, method: &Method) -> Box<dyn Solver> {
+pub fn solver_for(algorithm: Algorithm, method: &Method) -> Box<dyn Solver> {
     match algorithm {
         Algorithm::Sqp => Box::new(sqp::Slp {
             tolerance: method.tolerance,
@@ -121,5 +121,5 @@ pub fn run(
     progress: &mut dyn Progress,
 ) -> Result<Outcome, OptimiseError> {
     let method = &ev.space.problem.method;
-    solver(algorithm, method).minimise(ev, &ev.space.start(), progress)
+    solver_for(algorithm, method).minimise(ev, &ev.space.start(), progress)
 }

@@ -1,6 +1,6 @@
 //! The optimisation sections of a study: `[[variables]]`, `[objective]`, `[[constraints]]`,
 //! `[method]`, `[carpet]`, `[pareto]`, `[[derived]]`, `[den_hartog]`. As written in
-//! [`schema`] (serde, spans); validated in `validate`, `measure` and [`derived`] into the
+//! `schema` (serde, spans); validated in `validate`, `measure` and `derived` into the
 //! problem types of [`crate::optimise::problem`] (re-exported here), which know nothing of TOML.
 
 mod derived;
