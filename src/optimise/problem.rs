@@ -277,3 +277,10 @@ pub struct Problem {
     /// Pareto front, if asked for.
     pub pareto: Option<Pareto>,
 }
+
+impl Problem {
+    /// The index of the variable that drives exactly `target`, if one does.
+    pub fn variable_driving(&self, target: &Target) -> Option<usize> {
+        self.variables.iter().position(|v| &v.target == target)
+    }
+}

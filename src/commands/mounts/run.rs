@@ -262,25 +262,18 @@ fn den_hartog(
 ) -> Result<DenHartogRun, JobError> {
     let net = ev.space.baseline.network;
     let formulas = dh.optimum(net, ev.space.base_case());
-    let mut x = as_built.x.clone();
-    let mut set = 0;
-    for (i, v) in ev.space.problem.variables.iter().enumerate() {
-        match &v.target {
-            Target::Path(ParameterPath::Stiffness(c)) if *c == dh.absorber_spring => {
-                x[i] = formulas.optimum_stiffness;
-                set += 1;
-            }
-            Target::Damping(cs) if cs == &[dh.absorber_spring] => {
-                x[i] = formulas.optimum_rate;
-                set += 1;
-            }
-            _ => {}
+    let problem = ev.space.problem;
+    let stiffness =
+        problem.variable_driving(&Target::Path(ParameterPath::Stiffness(dh.absorber_spring)));
+    let damping = problem.variable_driving(&Target::Damping(vec![dh.absorber_spring]));
+    let objective_at_formulas = match (stiffness, damping) {
+        (Some(k), Some(c)) => {
+            let mut x = as_built.x.clone();
+            x[k] = formulas.optimum_stiffness;
+            x[c] = formulas.optimum_rate;
+            Some(ev.evaluate(&x)?.objective.value)
         }
-    }
-    let objective_at_formulas = if set == 2 {
-        Some(ev.evaluate(&x)?.objective.value)
-    } else {
-        None
+        _ => None,
     };
     let (net_opt, case_opt) = ev.space.apply(&best.x);
     Ok(DenHartogRun {
