@@ -17,13 +17,13 @@ use shake::study::optimisation::Algorithm;
 fn engine_travel_is_active_and_solvers_agree() {
     let s = study("hillman_minx_1968.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let as_built = ev.evaluate(&ev.space.as_built()).unwrap();
     // The as-built design (Table 3.1, η1 = .43) reproduces the `full` case's body peak.
     assert!((ev.space.as_built()[3] - 0.4149).abs() < 1e-3);
     let sqp = run(&ev, Algorithm::Sqp, &mut NoProgress).unwrap();
     let nm = run(&ev, Algorithm::NelderMead, &mut NoProgress).unwrap();
-    assert!(sqp.converged && sqp.best.feasible());
+    assert!(sqp.converged() && sqp.best.feasible());
     assert!(sqp.best.objective.value < 0.6 * as_built.objective.value);
     assert!(
         (nm.best.objective.value - sqp.best.objective.value).abs()
@@ -43,7 +43,7 @@ fn engine_travel_is_active_and_solvers_agree() {
 fn adjoint_sensitivities_match_finite_differences() {
     let s = study("hillman_minx_1968.toml");
     let problem = s.optimisation.as_ref().unwrap();
-    let ev = Evaluator::new(DesignSpace::new(&s, problem));
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let x = vec![1.3, 25.0, 6.0, 0.35];
     let u = ev.space.to_unit(&x);
     for probe in 0..3 {
@@ -151,7 +151,8 @@ fn bad_optimisation_input_is_exit_2_and_writes_nothing() {
             "unknown_target",
             "target = \"damping\"\nconnectors = [\"engine_mounts\"]",
             "target = \"stiffnes\"\nconnectors = [\"engine_mounts\"]",
-            "unknown target `stiffnes`",
+            // serde lists the choices itself: the key, the value and every target.
+            "`target`: unknown variant `stiffnes`, expected one of `stiffness_scale`, `damping`, `added_damping`, `damping_factor`, `path`",
         ),
         (
             "unknown_path",
@@ -181,7 +182,7 @@ fn bad_optimisation_input_is_exit_2_and_writes_nothing() {
             "unknown_algorithm",
             "algorithm = \"sqp\"",
             "algorithm = \"newton\"",
-            "unknown algorithm `newton`",
+            "`algorithm`: unknown variant `newton`, expected one of `sqp`, `nelder-mead`, `particle-swarm`, `grid`",
         ),
     ] {
         let (code, err, out) = run_edited(name, from, to);
