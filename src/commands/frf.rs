@@ -9,7 +9,7 @@ use nalgebra::Complex;
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
-pub use crate::model::response_unit;
+use crate::model::response_unit;
 use crate::report::svg::{render_line_plot, LinePlot, Marker, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;

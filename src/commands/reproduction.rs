@@ -178,13 +178,3 @@ pub fn console_table(rows: &[ReproductionRow]) -> Table {
     }
     t
 }
-
-/// reproduction.csv and its markdown form (see [`rows`]).
-pub fn reproduction(
-    study: &Study,
-    values: &BTreeMap<String, f64>,
-    strict: bool,
-) -> Result<(Table, Table), JobError> {
-    let rows = rows(study, values, strict)?;
-    Ok((csv_table(&rows), markdown_table(&rows)))
-}

@@ -183,9 +183,6 @@ impl Locator<'_> {
     }
 
     /// The `[[decoupled]]` estimate called `name`, or a located error listing them.
-    // For `study::optimisation`'s estimate references, which move onto it when the optimise
-    // layer's refactor merges; drop the `allow` then.
-    #[allow(dead_code)]
     pub fn estimate(
         &self,
         estimates: &[DecoupledEstimate],

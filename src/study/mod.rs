@@ -88,8 +88,7 @@ mod frf_paths_test;
 
 use std::path::{Path, PathBuf};
 
-pub use crate::analysis::decoupled::{BouncePitchEstimate, DecoupledEstimate};
-pub use crate::analysis::shake::ReductionBand;
+use crate::analysis::decoupled::{BouncePitchEstimate, DecoupledEstimate};
 pub(crate) use error::Locator;
 pub use error::StudyError;
 pub use grid::FrequencyGrid;

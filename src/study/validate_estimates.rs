@@ -5,7 +5,7 @@
 use std::collections::HashSet;
 
 use super::validator::{span, Result, Validator};
-use super::{BouncePitchEstimate, DecoupledEstimate};
+use crate::analysis::decoupled::{BouncePitchEstimate, DecoupledEstimate};
 use crate::model::{Attachment, BodyKind, Network};
 
 impl Validator<'_> {

@@ -11,9 +11,9 @@ use crate::report::svg::{render_line_plot, LinePlot, Marker, Scale, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 
-use super::super::frf::response_unit;
 use super::super::JobError;
 use super::run::{CarpetRun, DenHartogRun, MountsRun, ParetoRun};
+use crate::model::response_unit;
 
 /// Add the carpet and front files and their report sections, where the run has them.
 pub fn carpet_and_front(

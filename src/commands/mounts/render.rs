@@ -9,9 +9,10 @@ use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::Study;
 
-use super::super::frf::response_unit;
 use super::super::JobError;
 use super::run::MountsRun;
+use crate::commands::reproduction;
+use crate::model::response_unit;
 
 /// Designs within this fraction of a limit count as on it (an active constraint).
 const ACTIVE_TOLERANCE: f64 = 1e-3;
@@ -20,8 +21,12 @@ const ACTIVE_TOLERANCE: f64 = 1e-3;
 pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     let study = r.study;
     let mut values = super::quantities::named_values(r);
-    super::super::reproduction::add_derived(study, &mut values, true)?;
-    let (repro_csv, repro_md) = super::super::reproduction::reproduction(study, &values, true)?;
+    reproduction::add_derived(study, &mut values, true)?;
+    let repro_rows = reproduction::rows(study, &values, true)?;
+    let (repro_csv, repro_md) = (
+        reproduction::csv_table(&repro_rows),
+        reproduction::markdown_table(&repro_rows),
+    );
     let obj_unit = objective_unit(r);
     let mut out = Artifacts::default();
     out.file("optimum.csv", optimum_csv(r, &obj_unit).to_csv());

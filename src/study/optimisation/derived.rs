@@ -3,22 +3,11 @@
 
 use std::collections::HashSet;
 
-use serde::Deserialize;
 use toml::Spanned;
 
-use super::schema::{DenHartogSpec, DerivedSpec};
+use super::schema::{DenHartogSpec, DerivedSpec, Operand};
 use super::{span, Context, Result};
 use crate::analysis::den_hartog::DenHartog;
-
-/// An operand of a derived quantity: another quantity's name or a number.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-#[serde(untagged)]
-pub enum Operand {
-    /// A computed quantity, by name.
-    Name(String),
-    /// A literal number.
-    Number(f64),
-}
 
 /// How a derived quantity combines its operands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -19,7 +19,8 @@ use crate::model::{Network, Probe};
 
 pub use crate::analysis::den_hartog::DenHartog;
 pub use crate::optimise::problem::*;
-pub use derived::{Derived, DerivedOp, Operand};
+pub use derived::{Derived, DerivedOp};
+pub use schema::Operand;
 pub(crate) use schema::{
     CarpetSpec, ConstraintSpec, DenHartogSpec, DerivedSpec, MethodSpec, ObjectiveSpec, ParetoSpec,
     RawOptimisation, VariableSpec,
@@ -66,57 +67,15 @@ impl Context<'_> {
     }
 
     pub(super) fn estimate(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
-        self.decoupled
-            .iter()
-            .position(|d| &d.name == name.get_ref())
-            .map_or_else(
-                || {
-                    let known: Vec<String> = self
-                        .decoupled
-                        .iter()
-                        .map(|d| format!("`{}`", d.name))
-                        .collect();
-                    self.err(
-                        span(name),
-                        key,
-                        format!(
-                            "unknown estimate `{}`; the [[decoupled]] estimates are {}",
-                            name.get_ref(),
-                            if known.is_empty() {
-                                "(none)".to_string()
-                            } else {
-                                known.join(", ")
-                            }
-                        ),
-                    )
-                },
-                Ok,
-            )
+        self.loc.estimate(self.decoupled, name, key)
     }
 
     pub(super) fn output(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
-        self.outputs
-            .iter()
-            .position(|o| &o.name == name.get_ref())
-            .map_or_else(
-                || {
-                    let known: Vec<String> = self
-                        .outputs
-                        .iter()
-                        .map(|o| format!("`{}`", o.name))
-                        .collect();
-                    self.err(
-                        span(name),
-                        key,
-                        format!(
-                            "unknown output `{}`; the outputs are {}",
-                            name.get_ref(),
-                            known.join(", ")
-                        ),
-                    )
-                },
-                Ok,
-            )
+        self.loc.output(self.outputs, name, key)
+    }
+
+    pub(super) fn case(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+        self.loc.case(self.cases, name, key)
     }
 
     pub(super) fn band(&self, b: &Spanned<[f64; 2]>, key: &str) -> Result<(f64, f64)> {

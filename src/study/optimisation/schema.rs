@@ -5,8 +5,17 @@
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::derived::Operand;
 use crate::optimise::problem::{Algorithm, MeasureKind};
+
+/// An operand of a derived quantity: another quantity's name or a number.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Operand {
+    /// A computed quantity, by name.
+    Name(String),
+    /// A literal number.
+    Number(f64),
+}
 
 /// `target` of a `[[variables]]` entry: what the variable drives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]

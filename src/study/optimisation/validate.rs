@@ -332,26 +332,7 @@ impl Context<'_> {
             );
         };
         let case = match &obj.case {
-            Some(c) => self
-                .cases
-                .iter()
-                .position(|k| &k.name == c.get_ref())
-                .map_or_else(
-                    || {
-                        let known: Vec<String> =
-                            self.cases.iter().map(|k| format!("`{}`", k.name)).collect();
-                        self.err(
-                            span(c),
-                            "objective.case",
-                            format!(
-                                "unknown case `{}`; the cases are {}",
-                                c.get_ref(),
-                                known.join(", ")
-                            ),
-                        )
-                    },
-                    Ok,
-                )?,
+            Some(c) => self.case(c, "objective.case")?,
             None => self.summary_case,
         };
         Ok(Objective {
