@@ -1,10 +1,11 @@
 //! `optimise`: the command line. Parses arguments, loads the study, runs one job, writes its
-//! files, maps errors to exit codes (0 ok, 1 I/O, 2 bad input, 3 goal not reached).
+//! files, maps errors to exit codes (0 ok, 1 a failing disk, 2 bad input, 3 goal not reached).
 
 // The doc comments below are clap's help text, written for a terminal: `[default: …]`,
 // `<stem>` and `[simulation]` are meant literally, not as links or HTML.
 #![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -18,6 +19,10 @@ use shake::commands::{self, IdentifyOptions, JobError, ResponseColumn, SimulateO
 use shake::report::{write_artifacts, Artifacts};
 use shake::study::{FrequencyGrid, Study};
 use shake::units::UnitSystem;
+
+/// Where a run writes without `--out`: `results/<stem>/`, which git ignores, so a run in the
+/// repository never overwrites the committed `reports/` (only `reports/regenerate.sh` does).
+const DEFAULT_OUT_ROOT: &str = "results";
 
 /// A command-line spelling of a library enum: clap parses and lists the values, `From` hands
 /// the library its own type.
@@ -112,7 +117,7 @@ struct Cli {
 struct Common {
     /// Study file (TOML).
     study: PathBuf,
-    /// Output folder [default: reports/<study file stem>/].
+    /// Output folder [default: results/<study file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -208,7 +213,7 @@ struct IdentifyArgs {
     /// Name of the estimate (the `case` column of frf.csv).
     #[arg(long)]
     name: Option<String>,
-    /// Output folder [default: reports/<first record stem>/].
+    /// Output folder [default: results/<first record stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -229,7 +234,7 @@ struct ComfortArgs {
     /// Units of the acceleration: si (m/s²) or imperial (in/s²).
     #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
     units: UnitsArg,
-    /// Output folder [default: reports/<record file stem>/].
+    /// Output folder [default: results/<record file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
 }
@@ -238,7 +243,7 @@ struct ComfortArgs {
 struct LineariseArgs {
     /// Damper characteristic CSV (velocity,extension_force,compression_force) or a plan TOML.
     input: PathBuf,
-    /// Output folder [default: reports/<input file stem>/].
+    /// Output folder [default: results/<input file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
     /// thesis-area (eq. 3.2.1(6), (A_E + A_C)/K²; default) or harmonic (equal energy per
@@ -324,7 +329,7 @@ fn identify(args: &IdentifyArgs) -> ExitCode {
         Some(p) => match Study::load(p) {
             Ok(s) => Some(s),
             Err(e) => {
-                eprintln!("error: {e}");
+                tell("error", &e);
                 return ExitCode::from(2);
             }
         },
@@ -353,7 +358,7 @@ fn identify(args: &IdentifyArgs) -> ExitCode {
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "record".into());
-        Path::new("reports").join(stem)
+        Path::new(DEFAULT_OUT_ROOT).join(stem)
     });
     finish(&dir, commands::identify(&opts, study.as_ref()))
 }
@@ -362,18 +367,18 @@ fn run(common: &Common, job: impl FnOnce(&Study) -> Result<Artifacts, JobError>)
     let study = match Study::load(&common.study) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("error: {e}");
+            tell("error", &e);
             return ExitCode::from(2);
         }
     };
     let dir = common
         .out
         .clone()
-        .unwrap_or_else(|| Path::new("reports").join(study.stem()));
+        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(study.stem()));
     finish(&dir, job(&study))
 }
 
-/// Run a job on a data file (no study): output folder `--out` or `reports/<file stem>/`.
+/// Run a job on a data file (no study): output folder `--out` or `results/<file stem>/`.
 fn run_on_file(
     input: &Path,
     out: Option<&PathBuf>,
@@ -385,8 +390,20 @@ fn run_on_file(
         .unwrap_or_else(|| "input".into());
     let dir = out
         .cloned()
-        .unwrap_or_else(|| Path::new("reports").join(stem));
+        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(stem));
     finish(&dir, job())
+}
+
+/// Console text on stdout. A reader that stops early (`| head`) closes the pipe; the run has
+/// done its work by then, so a failed write ends the printing and nothing else.
+fn say(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+}
+
+/// A message on stderr, which may be closed as well.
+fn tell(kind: &str, text: &dyn std::fmt::Display) {
+    let _ = writeln!(std::io::stderr().lock(), "{kind}: {text}");
 }
 
 /// Write a job's files (nothing when it failed), print its console text and warnings.
@@ -394,22 +411,29 @@ fn finish(dir: &Path, result: Result<Artifacts, JobError>) -> ExitCode {
     let artifacts = match result {
         Ok(a) => a,
         Err(e) => {
-            eprintln!("error: {e}");
+            tell("error", &e);
             return ExitCode::from(e.exit_code() as u8);
         }
     };
-    for w in &artifacts.warnings {
-        eprintln!("warning: {w}");
-    }
     match write_artifacts(dir, &artifacts) {
         Ok(paths) => {
-            print!("{}", artifacts.console);
-            println!("wrote {} files to {}", paths.len(), dir.display());
+            for w in &artifacts.warnings {
+                tell("warning", w);
+            }
+            say(&artifacts.console);
+            say(&format!(
+                "wrote {} files to {}\n",
+                paths.len(),
+                dir.display()
+            ));
             match &artifacts.unmet_goal {
                 Some(why) => {
-                    eprintln!(
-                        "error: {why} (best point written to {}, marked in report.md)",
-                        dir.display()
+                    tell(
+                        "error",
+                        &format!(
+                            "{why} (best point written to {}, marked in report.md)",
+                            dir.display()
+                        ),
                     );
                     ExitCode::from(3)
                 }
@@ -417,8 +441,8 @@ fn finish(dir: &Path, result: Result<Artifacts, JobError>) -> ExitCode {
             }
         }
         Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(1)
+            tell("error", &e);
+            ExitCode::from(e.exit_code())
         }
     }
 }

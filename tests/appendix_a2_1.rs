@@ -211,7 +211,7 @@ fn committed_reproduction_is_current() {
             std::fs::read(root().join("reports/damper_linearisation_a2_1").join(name)).unwrap();
         assert!(
             fresh == &committed,
-            "reports/damper_linearisation_a2_1/{name} is stale: rerun `optimise linearise studies/damper_linearisation_a2_1.toml`"
+            "reports/damper_linearisation_a2_1/{name} is stale: rerun `bash reports/regenerate.sh`"
         );
     }
 }

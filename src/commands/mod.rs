@@ -57,7 +57,8 @@ pub enum JobError {
     /// 3 when the integrator gave up.
     #[error(transparent)]
     Transient(#[from] TransientError),
-    /// A plot could not be drawn: exit 1.
+    /// A plot could not be drawn (an axis range from the input too wide to draw …): exit 2,
+    /// since what is plotted comes from the input.
     #[error(transparent)]
     Plot(#[from] PlotError),
 }
@@ -66,11 +67,10 @@ impl JobError {
     /// Process exit code (DESIGN.md: 2 bad input, 3 goal not reached).
     pub fn exit_code(&self) -> i32 {
         match self {
-            JobError::Study(_) | JobError::Data(_) | JobError::Argument(_) => 2,
+            JobError::Study(_) | JobError::Data(_) | JobError::Argument(_) | JobError::Plot(_) => 2,
             JobError::Transient(TransientError::Integration(_)) => 3,
             JobError::Transient(_) => 2,
             JobError::Singular(_) | JobError::Analysis(_) => 3,
-            JobError::Plot(_) => 1,
         }
     }
 }

@@ -2,6 +2,14 @@
 //!
 //! Neighbours: uses nothing else in the crate; used by `study::optimisation`, `study::validate`.
 
+/// Highest frequency a grid or band may reach, Hz. Vehicle vibration ends well below 1 kHz
+/// (the thesis stops at 100 Hz); the limit keeps plot axes and `ω²` terms finite.
+pub const MAX_FREQUENCY_HZ: f64 = 1.0e5;
+
+/// Most points a grid may have: a dense sweep of a 40-DOF model at this size takes seconds and
+/// a few MB; `points = 1e9` would allocate ~100 GB before failing.
+pub const MAX_GRID_POINTS: usize = 100_000;
+
 /// Where a frequency response is sampled.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FrequencyGrid {
@@ -62,12 +70,21 @@ impl FrequencyGrid {
         }
     }
 
-    /// Parse the CLI's `START:STOP:POINTS` (linear).
+    /// Parse the CLI's `START:STOP:POINTS[:linear|:log]` (linear unless `:log`).
     pub fn parse_linear(text: &str) -> Result<FrequencyGrid, String> {
         let parts: Vec<&str> = text.split(':').collect();
-        if parts.len() != 3 {
+        let log = match parts.get(3).map(|s| s.trim()) {
+            None | Some("linear") if parts.len() <= 4 => false,
+            Some("log") if parts.len() == 4 => true,
+            _ => {
+                return Err(format!(
+                    "expected START:STOP:POINTS[:log] (e.g. 0.5:30:300 or 0.5:30:300:log), found `{text}`"
+                ))
+            }
+        };
+        if parts.len() < 3 {
             return Err(format!(
-                "expected START:STOP:POINTS (e.g. 0.5:30:300), found `{text}`"
+                "expected START:STOP:POINTS[:log] (e.g. 0.5:30:300 or 0.5:30:300:log), found `{text}`"
             ));
         }
         let start: f64 = parts[0]
@@ -83,8 +100,16 @@ impl FrequencyGrid {
             .parse()
             .map_err(|_| format!("POINTS `{}` is not a whole number", parts[2]))?;
         check_band(start, stop)?;
-        if points < 2 {
-            return Err(format!("POINTS must be at least 2, found {points}"));
+        check_points(points)?;
+        if log {
+            if start <= 0.0 {
+                return Err(format!("a log grid needs START > 0, found {start}"));
+            }
+            return Ok(FrequencyGrid::Log {
+                start_hz: start,
+                stop_hz: stop,
+                points,
+            });
         }
         Ok(FrequencyGrid::Linear {
             start_hz: start,
@@ -94,11 +119,30 @@ impl FrequencyGrid {
     }
 }
 
-/// A frequency band must be finite, non-negative and have stop > start.
+/// A grid has 2 to [`MAX_GRID_POINTS`] points.
+pub fn check_points(points: usize) -> Result<(), String> {
+    if points < 2 {
+        return Err(format!("expected at least 2 points, found {points}"));
+    }
+    if points > MAX_GRID_POINTS {
+        return Err(format!(
+            "expected at most {MAX_GRID_POINTS} points (the documented limit), found {points}"
+        ));
+    }
+    Ok(())
+}
+
+/// A frequency band must be finite, non-negative, at most [`MAX_FREQUENCY_HZ`] and have
+/// stop > start.
 pub fn check_band(start_hz: f64, stop_hz: f64) -> Result<(), String> {
     if !start_hz.is_finite() || !stop_hz.is_finite() {
         return Err(format!(
             "band limits must be finite, found {start_hz}..{stop_hz}"
+        ));
+    }
+    if stop_hz > MAX_FREQUENCY_HZ {
+        return Err(format!(
+            "out of range: expected frequencies up to {MAX_FREQUENCY_HZ} Hz (the documented limit), found {stop_hz:e} Hz"
         ));
     }
     if start_hz < 0.0 {
@@ -139,6 +183,20 @@ mod tests {
             .contains("empty"));
         assert!(FrequencyGrid::parse_linear("1:5:1").is_err());
         assert!(FrequencyGrid::parse_linear("1:5").is_err());
+        assert!(FrequencyGrid::parse_linear("1:2:1000000000")
+            .unwrap_err()
+            .contains("at most 100000 points"));
+        assert!(FrequencyGrid::parse_linear("1:1e300:10")
+            .unwrap_err()
+            .contains("out of range"));
+        assert!(FrequencyGrid::parse_linear("1:5:5:cubic").is_err());
+        assert!(FrequencyGrid::parse_linear("0:5:5:log").is_err());
+        assert_eq!(
+            FrequencyGrid::parse_linear("1:100:3:log")
+                .unwrap()
+                .frequencies()[1],
+            10.000000000000002
+        );
         assert_eq!(
             FrequencyGrid::parse_linear("0:10:11")
                 .unwrap()

@@ -182,7 +182,7 @@ impl Study {
         Ok(study)
     }
 
-    /// The file stem, used for the default output folder `reports/<stem>/`.
+    /// The file stem, used for the default output folder `results/<stem>/`.
     pub fn stem(&self) -> String {
         self.path
             .file_stem()

@@ -12,7 +12,7 @@ use std::path::Path;
 use toml::Spanned;
 
 use super::error::Locator;
-use super::grid::{check_band, FrequencyGrid};
+use super::grid::{check_band, check_points, FrequencyGrid, MAX_FREQUENCY_HZ, MAX_GRID_POINTS};
 use super::schema::{self, StudyFile};
 use super::validator::{span, Result, Validator};
 use super::{Seed, Study};
@@ -177,6 +177,18 @@ impl Validator<'_> {
                 "frequencies must be finite and ≥ 0",
             );
         }
+        if vals.len() > MAX_GRID_POINTS || vals[vals.len() - 1] > MAX_FREQUENCY_HZ {
+            return self.err(
+                span(v),
+                "frequency.values_hz",
+                format!(
+                    "out of range: expected at most {MAX_GRID_POINTS} frequencies up to \
+                     {MAX_FREQUENCY_HZ} Hz (the documented limits), found {} up to {} Hz",
+                    vals.len(),
+                    vals[vals.len() - 1]
+                ),
+            );
+        }
         Ok(FrequencyGrid::Values(vals.clone()))
     }
 
@@ -189,17 +201,13 @@ impl Validator<'_> {
                 "expected `grid = \"thesis\"`, `values_hz = [...]`, or all of start_hz, stop_hz, points",
             );
         };
-        check_band(*start.get_ref(), *stop.get_ref())
-            .or_else(|m| self.err(span(start), "frequency.start_hz", m))?;
-        let n = *points.get_ref();
-        if n < 2 {
-            return self.err(
-                span(points),
-                "frequency.points",
-                format!("expected at least 2 points, found {n}"),
-            );
+        let (lo, hi) = (*start.get_ref(), *stop.get_ref());
+        if hi > MAX_FREQUENCY_HZ {
+            check_band(lo, hi).or_else(|m| self.err(span(stop), "frequency.stop_hz", m))?;
         }
-        let n = n as usize;
+        check_band(lo, hi).or_else(|m| self.err(span(start), "frequency.start_hz", m))?;
+        let n = usize::try_from(*points.get_ref()).unwrap_or(0);
+        check_points(n).or_else(|m| self.err(span(points), "frequency.points", m))?;
         let spacing = f
             .spacing
             .as_ref()

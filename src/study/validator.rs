@@ -18,6 +18,10 @@ use crate::model::Network;
 
 pub(super) type Result<T> = std::result::Result<T, StudyError>;
 
+/// Longest name of a body, connector, case or output (characters): names become file names
+/// (`frf_<output>.svg`) and CSV cells, and 64 is ample for a descriptive one.
+pub const MAX_NAME_CHARS: usize = 64;
+
 /// The parsed file and where it came from, for located errors.
 pub(super) struct Validator<'a> {
     pub(super) loc: &'a Locator<'a>,
@@ -81,6 +85,17 @@ impl Validator<'_> {
                 span(name),
                 key,
                 format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
+            );
+        }
+        if s.len() > MAX_NAME_CHARS {
+            return self.err(
+                span(name),
+                key,
+                format!(
+                    "expected a name of at most {MAX_NAME_CHARS} characters (the documented \
+                     limit), found {}",
+                    s.len()
+                ),
             );
         }
         Ok(s.clone())
