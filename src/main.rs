@@ -447,8 +447,18 @@ fn finish(dir: &Path, result: Result<Artifacts, JobError>) -> ExitCode {
     }
 }
 
+/// The parsed command line. Every subcommand takes negative numbers as values
+/// (`--angle-deg -12`): no option of `optimise` is spelled like a number, so `-12` cannot be a
+/// flag.
+fn parse_cli() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    let command = Cli::command().mut_subcommands(|c| c.allow_negative_numbers(true));
+    let matches = command.get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = parse_cli();
     match &cli.command {
         Command::Modes(c) => run(c, commands::modes),
         Command::Summary(c) => run(c, commands::summary),

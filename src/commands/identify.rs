@@ -99,6 +99,24 @@ fn check_settings(s: &Settings) -> Result<(), JobError> {
     Ok(())
 }
 
+/// An exponential window shorter than a sample step zeroes every sample after the first and
+/// its damping correction 1/(τω) runs to infinity: τ must span at least one step of each record.
+fn check_window(s: &Settings, records: &[Channels]) -> Result<(), JobError> {
+    let (Some(tau), Some(r)) = (
+        s.exponential_tau,
+        records.iter().max_by(|a, b| a.dt.total_cmp(&b.dt)),
+    ) else {
+        return Ok(());
+    };
+    if tau < r.dt {
+        return Err(JobError::Argument(format!(
+            "--exp-window: expected a time constant of at least one sample step ({} s in `{}`), found {tau:e} s",
+            r.dt, r.name
+        )));
+    }
+    Ok(())
+}
+
 /// The records' time, force and response columns, each checked for even sampling.
 fn read_records(opts: &IdentifyOptions) -> Result<Vec<Channels>, JobError> {
     let mut columns: Vec<&str> = vec![&opts.time, &opts.force];
@@ -189,6 +207,7 @@ pub fn run(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Identified, 
     let s = &opts.settings;
     check_settings(s)?;
     let records = read_records(opts)?;
+    check_window(s, &records)?;
     let outputs = model_outputs(opts, study)?;
     let cases = model_cases(opts, study)?;
     let est = estimate(&records, s).map_err(|e| JobError::Argument(e.to_string()))?;

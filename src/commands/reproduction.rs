@@ -72,6 +72,51 @@ pub fn rows(
     seed_rows(&study.path, &study.seeds, values, strict, "study")
 }
 
+/// The name spaces of the quantities only `mounts` computes (written in
+/// `commands::mounts::quantities`): a seed `summary` cannot evaluate is left to `mounts` only
+/// when it is in one of them or names a derived quantity.
+const MOUNTS_PREFIXES: [&str; 6] = [
+    "optimum.",
+    "as_built.",
+    "pareto.",
+    "den_hartog.",
+    "grid_comfort.",
+    "grid_safety.",
+];
+
+/// A seed that neither this command (`values`) nor `mounts` can compute is an error: a typo in
+/// a quantity name must not vanish from `summary`'s table while `mounts` rejects it.
+pub fn check_seeds_left_to_mounts(
+    study: &Study,
+    values: &BTreeMap<String, f64>,
+) -> Result<(), JobError> {
+    for s in &study.seeds {
+        let q = s.quantity.as_str();
+        let later = MOUNTS_PREFIXES.iter().any(|p| q.starts_with(p))
+            || study.derived.iter().any(|d| d.name == q);
+        if !values.contains_key(q) && !later {
+            return Err(StudyError::Invalid {
+                path: study.path.clone(),
+                line: s.location.0,
+                column: s.location.1,
+                key: "seeds.quantity".into(),
+                message: format!(
+                    "unknown quantity `{q}`; expected one `summary` computes ({}), a derived \
+                     quantity, or one of `mounts` (starting {})",
+                    known(values),
+                    MOUNTS_PREFIXES
+                        .iter()
+                        .map(|p| format!("`{p}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            }
+            .into());
+        }
+    }
+    Ok(())
+}
+
 /// [`rows`] for the seeds of any file (`what` names it in messages: study, plan).
 pub fn seed_rows(
     path: &Path,

@@ -46,10 +46,16 @@ fn setup(study: &Study, opts: &SimulateOptions) -> Result<Simulation, JobError> 
     };
     let mut sim = sim.clone();
     if let Some(d) = opts.duration {
-        if !(d.is_finite() && d > 0.0 && d * sim.sample_rate_hz <= 5e6) {
+        let samples = d * sim.sample_rate_hz;
+        if !(d.is_finite() && (2.0..=5e6).contains(&samples)) {
             return Err(bad(
                 study,
-                format!("--duration: expected a positive record length in s (at most 5 000 000 samples), found {d}"),
+                format!(
+                    "--duration: expected a record length in s of 2 to 5 000 000 samples at {} Hz ({} to {} s), found {d:e}",
+                    sim.sample_rate_hz,
+                    2.0 / sim.sample_rate_hz,
+                    5e6 / sim.sample_rate_hz
+                ),
             ));
         }
         sim.duration = d;

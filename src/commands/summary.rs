@@ -109,6 +109,9 @@ pub fn run(study: &Study) -> Result<Summary, JobError> {
     // Seeds and derived quantities only `mounts` computes are left to it.
     let strict = study.optimisation.is_none() && study.den_hartog.is_none();
     reproduction::add_derived(study, &mut values, strict)?;
+    if !strict {
+        reproduction::check_seeds_left_to_mounts(study, &values)?;
+    }
     let reproduction = reproduction::rows(study, &values, strict)?;
     let shake = shake_summary::run(study)?;
     Ok(Summary {

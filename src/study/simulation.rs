@@ -154,6 +154,17 @@ impl Context<'_> {
             Some(r) => self.positive(r, "simulation.sample_rate_hz", "sampling rate in Hz")?,
             None => 320.0,
         };
+        if duration * sample_rate_hz < 2.0 {
+            let at = spec.duration.as_ref().map(|d| d.span()).unwrap_or(0..0);
+            return self.err(
+                at,
+                "simulation.duration",
+                format!(
+                    "expected a record of at least 2 samples ({} s at {sample_rate_hz} Hz), found {duration} s",
+                    2.0 / sample_rate_hz
+                ),
+            );
+        }
         if duration * sample_rate_hz > 5e6 {
             let at = spec.duration.as_ref().map(|d| d.span()).unwrap_or(0..0);
             return self.err(

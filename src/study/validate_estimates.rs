@@ -30,6 +30,8 @@ impl Validator<'_> {
                     "list at least one connector",
                 );
             }
+            self.listed_once(d.bodies.get_ref(), &format!("{key}.bodies"))?;
+            self.listed_once(d.connectors.get_ref(), &format!("{key}.connectors"))?;
             let bodies = d
                 .bodies
                 .get_ref()
@@ -87,6 +89,7 @@ impl Validator<'_> {
                 .iter()
                 .map(|b| self.body_ref(net, b, &format!("{key}.add_masses")))
                 .collect::<Result<Vec<_>>>()?;
+            self.listed_once(d.connectors.get_ref(), &format!("{key}.connectors"))?;
             let mut connectors = Vec::new();
             for c in d.connectors.get_ref() {
                 let j = self.connector_ref(net, c, &format!("{key}.connectors"))?;

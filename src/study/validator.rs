@@ -117,6 +117,24 @@ impl Validator<'_> {
         Ok(())
     }
 
+    /// Each entry of a list of names once: a body listed twice in a sum counts its mass twice.
+    pub(super) fn listed_once(&self, names: &[Spanned<String>], key: &str) -> Result<()> {
+        let mut seen = HashSet::new();
+        for n in names {
+            if !seen.insert(n.get_ref().as_str()) {
+                return self.err(
+                    span(n),
+                    key,
+                    format!(
+                        "expected each name once, found `{}` listed twice",
+                        n.get_ref()
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
     pub(super) fn body_ref(
         &self,
         net: &Network,
