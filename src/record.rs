@@ -9,6 +9,14 @@
 
 use std::path::{Path, PathBuf};
 
+/// Most data rows a file may hold: a ten-minute ride at 1 kHz is 600 000; ten million is
+/// hours of it and about 80 MB per column in memory.
+pub const MAX_ROWS: usize = 10_000_000;
+
+/// Largest magnitude a sample may have. No physical record comes near it; past it the squares
+/// and fourth powers of r.m.s. and VDV, and products in the models, overflow to infinity.
+pub const MAX_MAGNITUDE: f64 = 1.0e30;
+
 /// Why a data file cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
@@ -77,9 +85,22 @@ pub struct Columns {
 /// rows. Every cell of a named column must be a finite number; lines starting with `#` are
 /// comments. Line numbers in messages are the file's own.
 pub fn read_columns(path: &Path, names: &[&str], min_rows: usize) -> Result<Columns, RecordError> {
-    let text = std::fs::read_to_string(path).map_err(|source| RecordError::Read {
+    let bytes = std::fs::read(path).map_err(|source| RecordError::Read {
         path: path.to_path_buf(),
         source,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let valid = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        let line = valid.iter().filter(|&&b| b == b'\n').count() + 1;
+        let column = valid.iter().rev().take_while(|&&b| b != b'\n').count() + 1;
+        RecordError::Shape {
+            path: path.to_path_buf(),
+            row: line,
+            message: format!(
+                "column {column}: expected UTF-8 text, found the byte 0x{:02x}",
+                e.as_bytes()[valid.len()]
+            ),
+        }
     })?;
     parse_columns(path, &text, names, min_rows)
 }
@@ -106,6 +127,18 @@ pub fn parse_columns(
     names: &[&str],
     min_rows: usize,
 ) -> Result<Columns, RecordError> {
+    // A byte-order mark (spreadsheets write one) is not part of the first line's text.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.trim().is_empty() {
+        return Err(RecordError::Shape {
+            path: path.to_path_buf(),
+            row: 1,
+            message: format!(
+                "the file is empty: expected a header row naming the columns ({})",
+                names.join(", ")
+            ),
+        });
+    }
     let (kept, original) = without_comments(text);
     let file_line = |pos: Option<&csv::Position>| {
         let csv_line = pos.map_or(1, |p| p.line()).max(1);
@@ -153,7 +186,18 @@ pub fn parse_columns(
             if !v.is_finite() {
                 return Err(bad(format!("expected a finite number, found `{cell}`")));
             }
+            if v.abs() > MAX_MAGNITUDE {
+                return Err(bad(format!(
+                    "out of range: expected a magnitude up to {MAX_MAGNITUDE:e}, found `{cell}`"
+                )));
+            }
             values[k].push(v);
+        }
+        if lines.len() == MAX_ROWS {
+            return Err(shape(
+                row,
+                format!("expected at most {MAX_ROWS} data rows (the documented limit), found more"),
+            ));
         }
         lines.push(row);
     }
@@ -274,6 +318,40 @@ mod tests {
         assert!(e.to_string().starts_with("d.csv:2:2: column `b`"), "{e}");
         let e = parse_columns(p, "# c\na,c\n1,2\n", &["a", "b"], 0).unwrap_err();
         assert!(e.to_string().starts_with("d.csv:2: no column `b`"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_samples_empty_files_and_byte_order_marks() {
+        let p = Path::new("d.csv");
+        let e = parse_columns(p, "a\n1\n-1e200\n", &["a"], 0).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("d.csv:3:1: column `a`: out of range"),
+            "{e}"
+        );
+        let e = parse_columns(p, "", &["a"], 0).unwrap_err();
+        assert!(
+            e.to_string().starts_with("d.csv:1: the file is empty"),
+            "{e}"
+        );
+        let e = parse_columns(p, "\n  \n", &["a"], 0).unwrap_err();
+        assert!(e.to_string().contains("empty"), "{e}");
+        let c = parse_columns(p, "\u{feff}# note\na\n1\n", &["a"], 1).unwrap();
+        assert_eq!((c.values[0].clone(), c.lines.clone()), (vec![1.0], vec![3]));
+    }
+
+    #[test]
+    fn invalid_utf8_names_its_line_and_column() {
+        let dir = std::env::temp_dir().join(format!("shake_record_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("bad.csv");
+        std::fs::write(&p, b"a,b\n1,2\n3,\xff\n").unwrap();
+        let e = read_columns(&p, &["a"], 0).unwrap_err().to_string();
+        let _ = std::fs::remove_dir_all(&dir);
+        assert!(
+            e.ends_with(":3: column 3: expected UTF-8 text, found the byte 0xff"),
+            "{e}"
+        );
     }
 
     #[test]
