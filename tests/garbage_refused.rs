@@ -133,3 +133,48 @@ fn a_negative_number_is_a_value_not_a_flag() {
     assert!(run.stderr.contains("--angle-deg"), "{}", run.stderr);
     assert_eq!(run.code, 2, "{}", run.stderr);
 }
+
+#[test]
+fn numbers_beyond_the_studys_magnitude_range_are_refused_where_they_are_written() {
+    // A 1e300 mass used to give `inf` in modes.csv with exit 0 (or "DOF … is free"), and a
+    // 1e-300 km/h road speed an infinite record; both are out of range at their key.
+    let dir = scratch_dir("garbage_magnitude");
+    let base = std::fs::read_to_string("studies/quarter_car_a3.toml").unwrap();
+    let first_mass = base.lines().find(|l| l.starts_with("mass = ")).unwrap();
+    let text = replaced_once(&base, first_mass, "mass = 1e300");
+    let study = write(&dir, "s.toml", &text);
+    let out = dir.join("out");
+    let line = common::line_of(&text, "mass = 1e300");
+    for cmd in ["modes", "frf"] {
+        let args = [cmd, study.as_str(), "--out", out.to_str().unwrap()];
+        assert_refused(
+            "mass = 1e300",
+            &args,
+            &out,
+            &[
+                &format!("s.toml:{line}:"),
+                "bodies.sprung.mass",
+                "out of range",
+                "1e300",
+            ],
+        );
+    }
+    let road = std::fs::read_to_string("studies/quarter_car_road.toml").unwrap();
+    let speed = road.lines().find(|l| l.starts_with("speed_")).unwrap();
+    let key = speed.split_whitespace().next().unwrap().to_string();
+    let text = replaced_once(&road, speed, &format!("{key} = 1e-300"));
+    let study = write(&dir, "road.toml", &text);
+    std::fs::create_dir_all(dir.join("data")).unwrap();
+    std::fs::copy(
+        "studies/data/front_damper.csv",
+        dir.join("data/front_damper.csv"),
+    )
+    .unwrap();
+    let args = ["simulate", study.as_str(), "--out", out.to_str().unwrap()];
+    assert_refused(
+        "speed 1e-300",
+        &args,
+        &out,
+        &[&format!("simulation.road.{key}"), "out of range"],
+    );
+}

@@ -155,6 +155,9 @@ impl Validator<'_> {
                     format!("expected a positive finite {what}, found {p}"),
                 );
             }
+            if let Some(m) = super::validator::out_of_range(p, true) {
+                return self.err(span(v), key, format!("{what}: {m}"));
+            }
         }
         Ok(v.get_ref().total())
     }

@@ -28,6 +28,28 @@ pub(super) struct Validator<'a> {
     pub(super) file: StudyFile,
 }
 
+/// Magnitudes a study's number may have: from 1e-15 (a positive quantity) to 1e15, in any unit
+/// system. Real cars sit many decades inside; outside, products such as m ω² and k x², or a
+/// division by a speed of 1e-300 km/h, overflow to infinity or NaN in the results.
+pub const MAGNITUDE_RANGE: (f64, f64) = (1.0e-15, 1.0e15);
+
+/// "out of range …" when a finite `x` lies beyond the study's magnitude range (0 is allowed
+/// where the check allows it; the caller tests the sign).
+pub(super) fn out_of_range(x: f64, positive: bool) -> Option<String> {
+    let (lo, hi) = MAGNITUDE_RANGE;
+    let small = positive && x.abs() < lo;
+    (small || x.abs() > hi).then(|| {
+        format!(
+            "out of range: expected a magnitude {}up to {hi:e}, found {x:e}",
+            if positive {
+                format!("from {lo:e} ")
+            } else {
+                String::new()
+            }
+        )
+    })
+}
+
 /// The byte span of a spanned value.
 pub(super) fn span<T>(s: &Spanned<T>) -> Range<usize> {
     s.span()
@@ -47,6 +69,9 @@ impl Validator<'_> {
                 format!("expected a positive finite {what}, found {x}"),
             );
         }
+        if let Some(m) = out_of_range(x, true) {
+            return self.err(span(v), key, format!("{what}: {m}"));
+        }
         Ok(x)
     }
 
@@ -60,6 +85,9 @@ impl Validator<'_> {
         if !v.is_finite() || v < 0.0 {
             return self.err(at, key, format!("expected a finite {what} ≥ 0, found {v}"));
         }
+        if let Some(m) = out_of_range(v, false) {
+            return self.err(at, key, format!("{what}: {m}"));
+        }
         Ok(v)
     }
 
@@ -71,6 +99,9 @@ impl Validator<'_> {
         let x = *v.get_ref();
         if !x.is_finite() {
             return self.err(span(v), key, format!("expected a finite number, found {x}"));
+        }
+        if let Some(m) = out_of_range(x, false) {
+            return self.err(span(v), key, m);
         }
         Ok(x)
     }
