@@ -71,6 +71,7 @@
 
 mod error;
 pub mod grid;
+mod magnitude;
 pub mod optimisation;
 mod schema;
 mod schema_shake;

@@ -115,7 +115,7 @@ impl Context<'_> {
                 format!("expected a positive finite {what}, found {x}"),
             );
         }
-        if let Some(m) = super::validator::out_of_range(x, true) {
+        if let Some(m) = super::magnitude::out_of_range(x, true) {
             return self.err(v.span(), key, format!("{what}: {m}"));
         }
         Ok(x)

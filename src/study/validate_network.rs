@@ -155,7 +155,7 @@ impl Validator<'_> {
                     format!("expected a positive finite {what}, found {p}"),
                 );
             }
-            if let Some(m) = super::validator::out_of_range(p, true) {
+            if let Some(m) = super::magnitude::out_of_range(p, true) {
                 return self.err(span(v), key, format!("{what}: {m}"));
             }
         }
