@@ -92,6 +92,7 @@ fn network() -> impl Strategy<Value = Network> {
                             frequency_hz: 3.0,
                             rate: 2.0 * c,
                         }),
+                        series_stiffness: None,
                     },
                     loss_factor: eta,
                 });

@@ -16,7 +16,9 @@ use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
 use crate::linalg::solve_in_place;
-use crate::model::{CaseDamping, DampingCase, Model, Network, Probe};
+use crate::model::{
+    CaseDamping, Connector, DampingCase, Model, Network, Probe, ProbeTarget, RateSchedule,
+};
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
 #[derive(Clone, Debug)]
@@ -28,10 +30,61 @@ pub struct FrfEngine {
     damping: CaseDamping,
     /// `damping.at(f)` for each band between the switching frequencies, row-major.
     damping_rows: Vec<Vec<f64>>,
-    /// Generalised force of a unit load (the response is per unit force).
+    /// Generalised force of a unit load (the response is per unit force): the first of
+    /// `loads`, which the lockstep sweeps use.
     load: Vec<f64>,
+    /// Every load case's right-hand side, solved together on one factorisation of Z.
+    loads: Vec<LoadShape>,
     /// Output row vectors and derivative orders.
     probes: Vec<(Vec<f64>, u8)>,
+    /// Per output, the connectors whose forces it sums (empty for a motion output).
+    forces: Vec<Vec<ForceTerm>>,
+    /// Dampers on end bushes: b bᵀ row-major and the rate, added to Z per frequency.
+    series: Vec<(Vec<f64>, RateSchedule)>,
+    /// True when the SIMD lockstep sweeps apply: one load of constant amplitude, no series
+    /// damper and no force output (their terms are complex functions of ω per point).
+    lockstep: bool,
+}
+
+/// One load case's right-hand side: a generalised force vector of unit amplitude at
+/// `reference_hz`, scaled at f by (f / reference_hz)^exponent (an engine's out-of-balance
+/// force grows as f², exponent 2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadShape {
+    /// Generalised force of a unit force (or moment) at the reference frequency.
+    pub vector: DVector<f64>,
+    /// Frequency at which the amplitude is one, Hz (ignored when `exponent` is 0).
+    pub reference_hz: f64,
+    /// Power of frequency the amplitude follows.
+    pub exponent: f64,
+}
+
+impl LoadShape {
+    /// A load whose amplitude does not change with frequency (the thesis's P3).
+    pub fn constant(vector: DVector<f64>) -> Self {
+        LoadShape {
+            vector,
+            reference_hz: 1.0,
+            exponent: 0.0,
+        }
+    }
+
+    /// Amplitude at `f_hz` relative to the one at the reference frequency.
+    pub fn amplitude(&self, f_hz: f64) -> f64 {
+        if self.exponent == 0.0 {
+            1.0
+        } else {
+            (f_hz / self.reference_hz).powf(self.exponent)
+        }
+    }
+}
+
+/// One connector's part of a force output.
+#[derive(Clone, Debug)]
+struct ForceTerm {
+    incidence: Vec<f64>,
+    connector: Connector,
+    rate: RateSchedule,
 }
 
 /// Buffers for one evaluation, reused across frequencies.
@@ -39,6 +92,10 @@ pub struct FrfEngine {
 pub struct Workspace {
     a: Vec<Complex<f64>>,
     x: Vec<Complex<f64>>,
+    /// n × loads displacements, row-major, for the several-load path.
+    many: Vec<Complex<f64>>,
+    /// Every output at one point, for [`FrfEngine::output`] on the several-load path.
+    all: Vec<Complex<f64>>,
 }
 
 /// The dynamic stiffness matrix is singular at this frequency (an undamped resonance hit
@@ -133,7 +190,51 @@ impl FrfEngine {
         load_vector: &DVector<f64>,
         probes: &[Probe],
     ) -> FrfEngine {
+        let loads = [LoadShape::constant(load_vector.clone())];
+        FrfEngine::with_loads(model, network, case, &loads, probes)
+    }
+
+    /// Prepare the response of `probes` to each of `loads` (at least one), all solved on one
+    /// factorisation of Z per frequency. Output `o` of load `l` is output index
+    /// `l * probes.len() + o`.
+    ///
+    /// # Panics
+    /// When `loads` is empty.
+    pub fn with_loads(
+        model: &Model,
+        network: &Network,
+        case: &DampingCase,
+        loads: &[LoadShape],
+        probes: &[Probe],
+    ) -> FrfEngine {
+        assert!(!loads.is_empty(), "FrfEngine::with_loads: no load");
         let damping = model.case_damping(case);
+        let series: Vec<(Vec<f64>, RateSchedule)> = damping
+            .series_dampers()
+            .iter()
+            .map(|d| {
+                let b = &model.incidence[d.connector];
+                (row_major(&(b * b.transpose())), d.rate)
+            })
+            .collect();
+        let forces: Vec<Vec<ForceTerm>> = probes
+            .iter()
+            .map(|p| match p.target {
+                ProbeTarget::Force(set) => set
+                    .indices()
+                    .map(|j| ForceTerm {
+                        incidence: model.incidence[j].iter().copied().collect(),
+                        connector: network.connectors[j].clone(),
+                        rate: case.rates[j],
+                    })
+                    .collect(),
+                _ => Vec::new(),
+            })
+            .collect();
+        let lockstep = loads.len() == 1
+            && loads[0].exponent == 0.0
+            && series.is_empty()
+            && forces.iter().all(Vec::is_empty);
         // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
         // the band lookup in `band` picks exactly the matrix `at` would.
         let damping_rows = std::iter::once(f64::NEG_INFINITY)
@@ -147,7 +248,11 @@ impl FrfEngine {
             hysteretic: row_major(&model.hysteretic),
             damping,
             damping_rows,
-            load: load_vector.iter().copied().collect(),
+            load: loads[0].vector.iter().copied().collect(),
+            loads: loads.to_vec(),
+            forces,
+            series,
+            lockstep,
             probes: probes
                 .iter()
                 .map(|p| {
@@ -163,9 +268,14 @@ impl FrfEngine {
         self.n
     }
 
-    /// Number of outputs.
+    /// Number of outputs: every probe under every load case.
     pub fn output_count(&self) -> usize {
-        self.probes.len()
+        self.probes.len() * self.loads.len()
+    }
+
+    /// Number of load cases.
+    pub fn load_count(&self) -> usize {
+        self.loads.len()
     }
 
     /// Frequencies where the case's damping rates switch.
@@ -178,6 +288,8 @@ impl FrfEngine {
         Workspace {
             a: vec![Complex::new(0.0, 0.0); self.n * self.n],
             x: vec![Complex::new(0.0, 0.0); self.n],
+            many: vec![Complex::new(0.0, 0.0); self.n * self.loads.len()],
+            all: vec![Complex::new(0.0, 0.0); self.output_count()],
         }
     }
 
@@ -289,6 +401,9 @@ impl FrfEngine {
         ws: &mut Workspace,
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
+        if !self.lockstep {
+            return self.outputs_general(f_hz, ws, out);
+        }
         if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
@@ -301,6 +416,65 @@ impl FrfEngine {
         Ok(())
     }
 
+    /// Z with the series dampers, and every load's right-hand side at its amplitude, solved
+    /// on one factorisation; then every (load, output) pair projected. The general path:
+    /// several loads, series dampers, force outputs.
+    fn outputs_general(
+        &self,
+        f_hz: f64,
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
+        let w = omega(f_hz);
+        let c = &self.damping_rows[self.band(f_hz)];
+        for k in 0..n * n {
+            ws.a[k] = Complex::new(
+                self.stiffness[k] - w * w * self.mass[k],
+                w * c[k] + self.hysteretic[k],
+            );
+        }
+        for (outer, rate) in &self.series {
+            let ks = rate.complex_stiffness(f_hz);
+            for (a, &b) in ws.a.iter_mut().zip(outer) {
+                *a += ks * b;
+            }
+        }
+        for (l, load) in self.loads.iter().enumerate() {
+            let s = load.amplitude(f_hz);
+            for i in 0..n {
+                ws.many[i * nl + l] = Complex::new(load.vector[i] * s, 0.0);
+            }
+        }
+        if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many, nl) {
+            return Err(SingularAt { frequency_hz: f_hz });
+        }
+        for l in 0..nl {
+            let x = |i: usize| ws.many[i * nl + l];
+            for (o, ((c, order), terms)) in self.probes.iter().zip(&self.forces).enumerate() {
+                out[l * np + o] = if terms.is_empty() {
+                    let y: Complex<f64> = c
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &ci)| ci != 0.0)
+                        .map(|(i, &ci)| x(i) * ci)
+                        .sum();
+                    y * Complex::new(0.0, w).powu(u32::from(*order))
+                } else {
+                    terms
+                        .iter()
+                        .map(|t| {
+                            let d: Complex<f64> =
+                                t.incidence.iter().enumerate().map(|(i, &b)| x(i) * b).sum();
+                            t.connector.complex_stiffness(&t.rate, f_hz) * d
+                        })
+                        .sum()
+                };
+            }
+        }
+        Ok(())
+    }
+
     /// One output's response per unit force at `f_hz`.
     pub fn output(
         &self,
@@ -308,6 +482,13 @@ impl FrfEngine {
         index: usize,
         ws: &mut Workspace,
     ) -> Result<Complex<f64>, SingularAt> {
+        if !self.lockstep {
+            let mut all = std::mem::take(&mut ws.all);
+            let solved = self.outputs_general(f_hz, ws, &mut all);
+            let value = all[index];
+            ws.all = all;
+            return solved.map(|()| value);
+        }
         if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
@@ -352,7 +533,7 @@ impl FrfEngine {
     /// assert!(h[2][0].norm() < h[0][0].norm()); // above resonance (3.2 Hz) it falls
     /// ```
     pub fn sweep(&self, frequencies: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        let no = self.probes.len();
+        let no = self.output_count();
         let mut flat = vec![Complex::new(0.0, 0.0); frequencies.len() * no];
         self.sweep_into(frequencies, &mut flat)?;
         if no == 0 {
@@ -381,7 +562,7 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
         const CHUNK: usize = 256;
-        let no = self.probes.len();
+        let no = self.output_count();
         assert_eq!(
             out.len(),
             frequencies.len() * no,
@@ -405,7 +586,7 @@ impl FrfEngine {
     /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
     fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         #[cfg(target_arch = "x86_64")]
-        if self.n <= LOCKSTEP_MAX_DOF {
+        if self.lockstep && self.n <= LOCKSTEP_MAX_DOF {
             use std::arch::is_x86_feature_detected as has;
             if has!("avx512f") && has!("fma") {
                 // SAFETY: the CPU has AVX-512F and FMA.
@@ -426,7 +607,7 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
         let mut ws = self.workspace();
-        let no = self.probes.len();
+        let no = self.output_count();
         for (i, &f) in fs.iter().enumerate() {
             self.outputs_into(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
         }

@@ -139,9 +139,104 @@ pub(crate) fn solve_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<
     true
 }
 
+/// [`solve_complex_in_place`] for `nrhs` right-hand sides at once: `b` is row-major n×nrhs
+/// (column r is right-hand side r) and is overwritten with the solutions. One factorisation
+/// serves every column (several load cases at one frequency); each column sees the
+/// operations [`solve_complex_in_place`] performs on a single one, in the same order.
+pub fn solve_many_in_place(
+    n: usize,
+    a: &mut [Complex<f64>],
+    b: &mut [Complex<f64>],
+    nrhs: usize,
+) -> bool {
+    debug_assert_eq!(a.len(), n * n);
+    debug_assert_eq!(b.len(), n * nrhs);
+    lanes::with_fma(|| solve_many(n, a, b, nrhs))
+}
+
+#[inline(always)]
+fn solve_many(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>], m: usize) -> bool {
+    let at = |a: &[Complex<f64>], i: usize, j: usize| -> Cx<f64> { a[i * n + j].into() };
+    for k in 0..n {
+        let mut p = k;
+        let mut best = at(a, k, k).norm_sqr();
+        for r in k + 1..n {
+            let v = at(a, r, k).norm_sqr();
+            if v > best {
+                best = v;
+                p = r;
+            }
+        }
+        if best == 0.0 {
+            return false;
+        }
+        if p != k {
+            for c in 0..n {
+                a.swap(k * n + c, p * n + c);
+            }
+            for c in 0..m {
+                b.swap(k * m + c, p * m + c);
+            }
+        }
+        let pivot_inv = at(a, k, k).inv();
+        a[k * n + k] = pivot_inv.into();
+        let (upper, lower) = a.split_at_mut((k + 1) * n);
+        let pivot_row = &upper[k * n..(k + 1) * n];
+        for r in 0..n - k - 1 {
+            let row = &mut lower[r * n..(r + 1) * n];
+            let f = Cx::from(row[k]).mul(pivot_inv);
+            if f.is_zero() {
+                continue;
+            }
+            for c in k + 1..n {
+                row[c] = Cx::from(row[c]).sub_mul(f, pivot_row[c].into()).into();
+            }
+            for c in 0..m {
+                let bk: Cx<f64> = b[k * m + c].into();
+                let i = (k + 1 + r) * m + c;
+                b[i] = Cx::from(b[i]).sub_mul(f, bk).into();
+            }
+        }
+    }
+    for k in (0..n).rev() {
+        for c in 0..m {
+            let mut s: Cx<f64> = b[k * m + c].into();
+            for j in k + 1..n {
+                s = s.sub_mul(at(a, k, j), b[j * m + c].into());
+            }
+            b[k * m + c] = s.mul(at(a, k, k)).into();
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn many_right_hand_sides_match_one_at_a_time() {
+        let n = 4;
+        let a: Vec<_> = (0..n * n)
+            .map(|k| {
+                Complex::new(
+                    ((k * 7) % 5) as f64 + if k % 5 == 0 { 6.0 } else { 0.0 },
+                    1.0,
+                )
+            })
+            .collect();
+        let b: Vec<_> = (0..n * 2).map(|k| Complex::new(k as f64, -1.0)).collect();
+        let (mut a2, mut b2) = (a.clone(), b.clone());
+        assert!(solve_many_in_place(n, &mut a2, &mut b2, 2));
+        for c in 0..2 {
+            let mut a1 = a.clone();
+            let mut b1: Vec<_> = (0..n).map(|i| b[i * 2 + c]).collect();
+            assert!(solve_complex_in_place(n, &mut a1, &mut b1));
+            for i in 0..n {
+                assert_eq!(b1[i], b2[i * 2 + c]);
+            }
+        }
+    }
 
     #[test]
     fn complex_solve_matches_nalgebra() {

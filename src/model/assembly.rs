@@ -4,7 +4,11 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::network::{Attachment, Body, BodyKind, DampingCase, FlexibleBody, Network};
+use nalgebra::Complex;
+
+use super::network::{
+    Attachment, Body, BodyKind, DampingCase, FlexibleBody, Network, RateSchedule,
+};
 
 /// Which motion a DOF is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,6 +59,19 @@ pub struct CaseDamping {
     edges: Vec<f64>,
     /// `matrices[r]` holds for edges[r−1] ≤ f < edges[r].
     matrices: Vec<DMatrix<f64>>,
+    /// Dampers on end bushes (Maxwell elements, A.5), left out of `matrices`: their complex
+    /// stiffness is not iω times a constant, so they enter Z per frequency.
+    series: Vec<SeriesDamper>,
+}
+
+/// A damper in series with its end bushes between two attachment points: it adds
+/// k*(ω)·b bᵀ to the dynamic stiffness, k* = iωc·k_b/(k_b + iωc).
+#[derive(Clone, Debug)]
+pub struct SeriesDamper {
+    /// Index of the connector it belongs to.
+    pub connector: usize,
+    /// Its rate c (possibly switching with frequency) and bush stiffness k_b.
+    pub rate: RateSchedule,
 }
 
 impl CaseDamping {
@@ -67,6 +84,11 @@ impl CaseDamping {
     /// Switching frequencies where C jumps (|H| may be discontinuous there).
     pub fn switching_frequencies(&self) -> &[f64] {
         &self.edges
+    }
+
+    /// The dampers on end bushes, which [`CaseDamping::at`] leaves out.
+    pub fn series_dampers(&self) -> &[SeriesDamper] {
+        &self.series
     }
 }
 
@@ -231,14 +253,48 @@ impl Model {
                 let mut c = DMatrix::zeros(n, n);
                 for (b, rate) in self.incidence.iter().zip(&case.rates) {
                     let v = rate.at(f);
-                    if v != 0.0 {
+                    if v != 0.0 && rate.series_stiffness.is_none() {
                         c += (b * b.transpose()) * v;
                     }
                 }
                 c
             })
             .collect();
-        CaseDamping { edges, matrices }
+        let series = case
+            .rates
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.series_stiffness.is_some())
+            .map(|(connector, &rate)| SeriesDamper { connector, rate })
+            .collect();
+        CaseDamping {
+            edges,
+            matrices,
+            series,
+        }
+    }
+
+    /// Z(ω) = K − ω²M + iωC(ω) + iH + Σ k*_j(ω) b_j b_jᵀ over the series dampers: the one
+    /// definition of the dynamic stiffness that the point solvers and the gradients share.
+    pub fn dynamic_stiffness(&self, damping: &CaseDamping, f_hz: f64) -> DMatrix<Complex<f64>> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let c = damping.at(f_hz);
+        let mut z = DMatrix::from_fn(self.size(), self.size(), |i, j| {
+            Complex::new(
+                self.stiffness[(i, j)] - w * w * self.mass[(i, j)],
+                w * c[(i, j)] + self.hysteretic[(i, j)],
+            )
+        });
+        for d in &damping.series {
+            let k = d.rate.complex_stiffness(f_hz);
+            let b = &self.incidence[d.connector];
+            for i in 0..self.size() {
+                for j in 0..self.size() {
+                    z[(i, j)] += k * (b[i] * b[j]);
+                }
+            }
+        }
+        z
     }
 }
 
@@ -274,6 +330,7 @@ mod tests {
                             frequency_hz: 3.0,
                             rate: 5.0,
                         }),
+                        series_stiffness: None,
                     },
                     loss_factor: 0.1,
                 },

@@ -14,11 +14,11 @@ pub mod network;
 pub mod nonlinear;
 pub mod probe;
 
-pub use assembly::{CaseDamping, Dof, DofKind, Model};
+pub use assembly::{CaseDamping, Dof, DofKind, Model, SeriesDamper};
 pub use check::{check_restrained, SingularModel};
 pub use flexible::{Beam, BeamElement, BendingMode, MassForm, ModalBody, ModeShape};
 pub use network::{
     Attachment, Body, BodyKind, Connector, DampingCase, FlexibleBody, LowFrequencyRate, Network,
     RateSchedule,
 };
-pub use probe::{response_unit, Load, Probe, ProbeTarget, Quantity};
+pub use probe::{response_unit, ConnectorSet, Load, Probe, ProbeTarget, Quantity};

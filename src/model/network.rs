@@ -7,6 +7,8 @@
 //!
 //! Neighbours: uses `model::flexible`; used by `model::assembly`, `model::probe`.
 
+use nalgebra::Complex;
+
 use super::flexible::{Beam, ModalBody};
 
 /// What kind of inertia a body carries.
@@ -109,6 +111,10 @@ pub struct RateSchedule {
     pub rate: f64,
     /// The rate below a switching frequency, if any.
     pub below: Option<LowFrequencyRate>,
+    /// k_b: the stiffness of the rubber end bushes the damper acts through, if any. The
+    /// damper and its bushes in series are a Maxwell element (A.5): k* = iωc·k_b/(k_b + iωc),
+    /// which tends to iωc well below the corner frequency k_b/(2πc) and to k_b above it.
+    pub series_stiffness: Option<f64>,
 }
 
 /// The low-frequency branch of a [`RateSchedule`].
@@ -123,7 +129,11 @@ pub struct LowFrequencyRate {
 impl RateSchedule {
     /// A rate that does not change with frequency.
     pub fn constant(rate: f64) -> Self {
-        RateSchedule { rate, below: None }
+        RateSchedule {
+            rate,
+            below: None,
+            series_stiffness: None,
+        }
     }
 
     /// The viscous rate at frequency `f_hz`.
@@ -131,6 +141,17 @@ impl RateSchedule {
         match self.below {
             Some(low) if f_hz < low.frequency_hz => low.rate,
             _ => self.rate,
+        }
+    }
+
+    /// The damper's complex stiffness at `f_hz`: iωc for a plain damper, the Maxwell
+    /// element's iωc·k_b/(k_b + iωc) for one on end bushes (A.5).
+    pub fn complex_stiffness(&self, f_hz: f64) -> Complex<f64> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let damper = Complex::new(0.0, w * self.at(f_hz));
+        match self.series_stiffness {
+            Some(kb) if damper.im != 0.0 => damper * kb / (damper + kb),
+            _ => damper,
         }
     }
 }
@@ -152,6 +173,16 @@ pub struct Connector {
     pub damping: RateSchedule,
     /// Hysteretic loss factor δ: adds i·δ·k to the dynamic stiffness.
     pub loss_factor: f64,
+}
+
+impl Connector {
+    /// The complex stiffness the connector presents at `f_hz` with damping `rate`:
+    /// k(1 + iδ) plus the damper's [`RateSchedule::complex_stiffness`]. The force it carries
+    /// is this times its deflection (A.5: spring, viscous, hysteretic and series parts).
+    pub fn complex_stiffness(&self, rate: &RateSchedule, f_hz: f64) -> Complex<f64> {
+        Complex::new(self.stiffness, self.stiffness * self.loss_factor)
+            + rate.complex_stiffness(f_hz)
+    }
 }
 
 /// Bodies and the connectors between them.

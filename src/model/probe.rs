@@ -3,14 +3,18 @@
 //!
 //! Neighbours: uses `model::assembly`, `model::network`, `units`.
 
-use nalgebra::DVector;
+use nalgebra::{Complex, DVector};
 
 use super::assembly::Model;
-use super::network::{Attachment, Network};
+use super::network::{Attachment, Network, RateSchedule};
 use crate::units::UnitSystem;
 
 /// Unit of `probe`'s response per unit force in `units` (the label of an FRF axis or column).
 pub fn response_unit(units: UnitSystem, probe: &Probe) -> String {
+    if probe.quantity == Quantity::Force {
+        let f = units.force();
+        return format!("{f}/{f}");
+    }
     if probe.is_rotation() {
         units.rotational_response_per_force(probe.quantity.order())
     } else {
@@ -27,13 +31,16 @@ pub enum Quantity {
     Velocity,
     /// ẍ (accelerance: the thesis's 'transfer mobility', §3.7.7).
     Acceleration,
+    /// The force a set of connectors carries ([`ProbeTarget::Force`]): transmissibility of
+    /// force, per unit excitation.
+    Force,
 }
 
 impl Quantity {
     /// Number of time derivatives: the response is (iω)^order · x.
     pub fn order(self) -> u8 {
         match self {
-            Quantity::Displacement => 0,
+            Quantity::Displacement | Quantity::Force => 0,
             Quantity::Velocity => 1,
             Quantity::Acceleration => 2,
         }
@@ -45,6 +52,7 @@ impl Quantity {
             Quantity::Displacement => "displacement",
             Quantity::Velocity => "velocity",
             Quantity::Acceleration => "acceleration",
+            Quantity::Force => "force",
         }
     }
 }
@@ -59,6 +67,32 @@ pub enum ProbeTarget {
     Pitch(usize),
     /// Vertical motion of the first point relative to the second (a mount's deflection).
     Relative(Attachment, Attachment),
+    /// The complex sum of the forces the connectors in the set carry, each its complex
+    /// stiffness times its deflection (spring, viscous, hysteretic and series parts): the
+    /// force the engine mounts and dampers feed into the body, or a tyre's dynamic load.
+    Force(ConnectorSet),
+}
+
+/// A set of connectors by index (at most [`ConnectorSet::CAPACITY`]), kept as bits so a
+/// [`ProbeTarget`] stays `Copy`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct ConnectorSet(u64);
+
+impl ConnectorSet {
+    /// Largest connector index + 1 a set can hold.
+    pub const CAPACITY: usize = 64;
+
+    /// The set of these connector indices; `None` if one is at or above the capacity.
+    pub fn of(indices: &[usize]) -> Option<Self> {
+        indices.iter().try_fold(ConnectorSet(0), |s, &i| {
+            (i < Self::CAPACITY).then_some(ConnectorSet(s.0 | (1 << i)))
+        })
+    }
+
+    /// The connector indices, ascending.
+    pub fn indices(self) -> impl Iterator<Item = usize> {
+        (0..Self::CAPACITY).filter(move |&i| self.0 & (1 << i) != 0)
+    }
 }
 
 /// One named output.
@@ -90,15 +124,46 @@ pub struct Load {
 }
 
 impl Model {
-    /// Row vector c with output = cᵀ x (before time derivatives).
+    /// Row vector c with output = cᵀ x (before time derivatives). For a force output this is
+    /// the summed deflection of its connectors, Σ b_j: the force itself weights each b_j by
+    /// its complex stiffness, which depends on frequency — see [`Model::response_row`].
     pub fn probe_vector(&self, network: &Network, target: ProbeTarget) -> DVector<f64> {
         match target {
+            ProbeTarget::Force(set) => set.indices().fold(DVector::zeros(self.size()), |acc, j| {
+                acc + &self.incidence[j]
+            }),
             ProbeTarget::Point(at) => self.point_vector(network, at),
             ProbeTarget::Pitch(body) => self.pitch_vector(network, body),
             ProbeTarget::Relative(a, b) => {
                 self.point_vector(network, a) - self.point_vector(network, b)
             }
         }
+    }
+
+    /// The complex row r with output = rᵀ x at `f_hz` under damping `rates`: (iω)^order · c
+    /// for a motion, Σ_j k*_j(ω) b_j over the connectors of a force output.
+    pub fn response_row(
+        &self,
+        network: &Network,
+        rates: &[RateSchedule],
+        probe: &Probe,
+        f_hz: f64,
+    ) -> DVector<Complex<f64>> {
+        if let ProbeTarget::Force(set) = probe.target {
+            return set.indices().fold(DVector::zeros(self.size()), |acc, j| {
+                let k = network.connectors[j].complex_stiffness(&rates[j], f_hz);
+                acc + self.incidence[j].map(|b| k * b)
+            });
+        }
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        let s = Complex::new(0.0, w).powu(u32::from(probe.quantity.order()));
+        self.probe_vector(network, probe.target).map(|c| s * c)
+    }
+
+    /// Generalised force vector of a unit moment (pitch, positive nose up) on body `body`:
+    /// the virtual-work dual of [`Model::pitch_vector`].
+    pub fn unit_moment_vector(&self, network: &Network, body: usize) -> DVector<f64> {
+        self.pitch_vector(network, body)
     }
 
     /// Generalised force vector of a unit force at `at` (the virtual-work dual of

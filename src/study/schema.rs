@@ -278,14 +278,17 @@ pub struct RateSpec {
     pub rate: Parallel,
     pub below_hz: Option<f64>,
     pub rate_below: Option<f64>,
+    /// k_b of the rubber end bushes the damper acts through (a Maxwell element, A.5).
+    pub series_stiffness: Option<f64>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct SwitchedRate {
+struct RateTable {
     rate: Parallel,
-    below_hz: f64,
-    rate_below: f64,
+    below_hz: Option<f64>,
+    rate_below: Option<f64>,
+    series_stiffness: Option<f64>,
 }
 
 struct RateVisitor;
@@ -296,7 +299,7 @@ impl<'de> Visitor<'de> for RateVisitor {
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(
             "a damping rate: a number, an array of numbers in parallel, \
-             or a table { rate, below_hz, rate_below }",
+             or a table { rate, below_hz, rate_below, series_stiffness }",
         )
     }
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<RateSpec, E> {
@@ -312,11 +315,12 @@ impl<'de> Visitor<'de> for RateVisitor {
         Ok(RateSpec::plain(ParallelVisitor.visit_seq(seq)?))
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RateSpec, A::Error> {
-        let s = SwitchedRate::deserialize(de::value::MapAccessDeserializer::new(map))?;
+        let s = RateTable::deserialize(de::value::MapAccessDeserializer::new(map))?;
         Ok(RateSpec {
             rate: s.rate,
-            below_hz: Some(s.below_hz),
-            rate_below: Some(s.rate_below),
+            below_hz: s.below_hz,
+            rate_below: s.rate_below,
+            series_stiffness: s.series_stiffness,
         })
     }
 }
@@ -327,6 +331,7 @@ impl RateSpec {
             rate,
             below_hz: None,
             rate_below: None,
+            series_stiffness: None,
         }
     }
 }

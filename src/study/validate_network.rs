@@ -175,16 +175,47 @@ impl Validator<'_> {
                         format!("expected a positive finite frequency, found {f}"),
                     );
                 }
-                let r =
-                    self.non_negative(r, at, &format!("{key}.rate_below"), &self.damping_unit())?;
+                let r = self.non_negative(
+                    r,
+                    at.clone(),
+                    &format!("{key}.rate_below"),
+                    &self.damping_unit(),
+                )?;
                 Some(LowFrequencyRate {
                     frequency_hz: f,
                     rate: r,
                 })
             }
-            _ => None,
+            (None, None) => None,
+            (Some(_), None) | (None, Some(_)) => {
+                return self.err(
+                    at,
+                    key,
+                    "expected below_hz and rate_below together (the rate below a switching \
+                     frequency), found only one"
+                        .to_string(),
+                );
+            }
         };
-        Ok(RateSchedule { rate, below })
+        let series_stiffness = match spec.series_stiffness {
+            Some(kb) if !kb.is_finite() || kb <= 0.0 => {
+                return self.err(
+                    at,
+                    &format!("{key}.series_stiffness"),
+                    format!(
+                        "expected a positive finite stiffness of the damper's end bushes ({}), \
+                         found {kb}",
+                        self.file.study.units.stiffness()
+                    ),
+                );
+            }
+            other => other,
+        };
+        Ok(RateSchedule {
+            rate,
+            below,
+            series_stiffness,
+        })
     }
 
     /// A connector's stiffness: `stiffness`, or `natural_frequency_hz` on the mass at `from`
