@@ -134,6 +134,9 @@ enum Command {
         /// Linear grid START:STOP:POINTS in Hz, instead of the study's grid.
         #[arg(long, value_parser = FrequencyGrid::parse_linear)]
         grid: Option<FrequencyGrid>,
+        /// Only this load case (`excitation` is [excitation]) [default: every load case].
+        #[arg(long)]
+        load_case: Option<String>,
     },
     /// Time-domain response to the study's [simulation] input (drop test, force history,
     /// road) → simulation.csv, simulation_<channel>.svg.
@@ -429,7 +432,13 @@ fn main() -> ExitCode {
         Command::Modes(c) => run(c, commands::modes),
         Command::Summary(c) => run(c, commands::summary),
         Command::Mounts(c) => run(c, commands::mounts),
-        Command::Frf { common, grid } => run(common, |s| commands::frf(s, grid.as_ref())),
+        Command::Frf {
+            common,
+            grid,
+            load_case,
+        } => run(common, |s| {
+            commands::frf(s, grid.as_ref(), load_case.as_deref())
+        }),
         Command::Simulate {
             common,
             duration,

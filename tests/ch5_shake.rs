@@ -486,7 +486,7 @@ fn commands_run_on_the_shake_study_and_compare_with_the_rigid_car() {
         stop_hz: 30.0,
         points: 30,
     };
-    let frf = names(&shake::commands::frf(&s, Some(&grid)).unwrap());
+    let frf = names(&shake::commands::frf(&s, Some(&grid), None).unwrap());
     for f in [
         "compare_body_z.svg",
         "frf_body_front_z.svg",

@@ -17,7 +17,7 @@ use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
 use crate::linalg::solve_in_place;
 use crate::model::{
-    CaseDamping, Connector, DampingCase, Model, Network, Probe, ProbeTarget, RateSchedule,
+    CaseDamping, Connector, DampingCase, LoadCase, Model, Network, Probe, ProbeTarget, RateSchedule,
 };
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
@@ -66,6 +66,15 @@ impl LoadShape {
             vector,
             reference_hz: 1.0,
             exponent: 0.0,
+        }
+    }
+
+    /// A load case's shape: its unit-amplitude vector and its frequency law.
+    pub fn of(model: &Model, network: &Network, case: &LoadCase) -> Self {
+        LoadShape {
+            vector: model.load_case_vector(network, case),
+            reference_hz: case.reference_hz,
+            exponent: case.exponent,
         }
     }
 

@@ -6,7 +6,7 @@
 
 use nalgebra::Complex;
 
-use crate::analysis::frf::FrfEngine;
+use crate::analysis::frf::{FrfEngine, LoadShape};
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
 use crate::model::response_unit;
@@ -17,41 +17,64 @@ use crate::study::{FrequencyGrid, Study};
 
 use super::JobError;
 
-/// One case's sweep and peaks.
+/// One case's sweep and peaks under one load case.
 pub struct CaseResponse {
     /// Case name.
     pub case: String,
+    /// Load case name (`excitation` for the study's `[excitation]`).
+    pub load_case: String,
     /// `response[point][output]`, per unit force.
     pub response: Vec<Vec<Complex<f64>>>,
     /// Refined peaks per output.
     pub peaks: Vec<Vec<Peak>>,
 }
 
-/// Sweep every case over `frequencies` and refine the peaks of every output inside them.
-pub fn responses(study: &Study, frequencies: &[f64]) -> Result<Vec<CaseResponse>, JobError> {
+/// The engine of every case with the load cases `loads` (indices into `study.load_cases`).
+fn engines(study: &Study, loads: &[usize]) -> Vec<FrfEngine> {
     let model = study.model();
-    let load = model.unit_load_vector(&study.network, study.load.at);
-    let (lo, hi) = (frequencies[0], frequencies[frequencies.len() - 1]);
+    let shapes: Vec<LoadShape> = loads
+        .iter()
+        .map(|&l| LoadShape::of(&model, &study.network, &study.load_cases[l]))
+        .collect();
     study
         .cases
         .iter()
-        .map(|case| {
-            let engine = FrfEngine::new(&model, &study.network, case, &load, &study.outputs);
-            let response = engine.sweep(frequencies)?;
+        .map(|case| FrfEngine::with_loads(&model, &study.network, case, &shapes, &study.outputs))
+        .collect()
+}
+
+/// Every case under every load case in `loads`, case-major: one factorisation per case and
+/// frequency serves all the load cases.
+pub fn responses_for(
+    study: &Study,
+    frequencies: &[f64],
+    loads: &[usize],
+) -> Result<Vec<CaseResponse>, JobError> {
+    let (lo, hi) = (frequencies[0], frequencies[frequencies.len() - 1]);
+    let np = study.outputs.len();
+    let mut out = Vec::with_capacity(study.cases.len() * loads.len());
+    for (case, engine) in study.cases.iter().zip(engines(study, loads)) {
+        let sweep = engine.sweep(frequencies)?;
+        for (l, &load) in loads.iter().enumerate() {
             let peaks = if hi > lo {
-                (0..study.outputs.len())
-                    .map(|o| refined_peaks(&engine, o, lo, hi))
+                (0..np)
+                    .map(|o| refined_peaks(&engine, l * np + o, lo, hi))
                     .collect::<Result<Vec<_>, _>>()?
             } else {
-                vec![Vec::new(); study.outputs.len()]
+                vec![Vec::new(); np]
             };
-            Ok(CaseResponse {
+            out.push(CaseResponse {
                 case: case.name.clone(),
-                response,
+                load_case: study.load_cases[load].name.clone(),
+                response: sweep
+                    .iter()
+                    .map(|row| row[l * np..(l + 1) * np].to_vec())
+                    .collect(),
                 peaks,
-            })
-        })
-        .collect()
+            });
+        }
+    }
+    Ok(out)
 }
 
 /// The requested frequencies merged with 200 log-spaced points per decade over their span.
@@ -79,31 +102,48 @@ fn tables(
     results: &[CaseResponse],
     units: &[String],
 ) -> (Table, Table, Table) {
-    let columns = [
+    // The contracted columns, then the unit; a study with [[load_cases]] appends the load
+    // case's name (appended, so scripts reading the contracted columns by position still work).
+    let with_loads = study.load_cases.len() > 1;
+    let mut columns = vec![
         "case",
         "output",
         "frequency_hz",
         "magnitude",
         "phase_deg",
         "unit",
-        "note",
     ];
+    if with_loads {
+        columns.push("load_case");
+    }
+    let mut table = Table::new(&columns);
     // peaks.csv is frf.csv's columns and a note.
-    let mut table = Table::new(&columns[..6]);
+    columns.push("note");
     let mut peaks = Table::new(&columns);
-    let mut console = Table::new(&["case", "output", "peak Hz", "|H|", "unit", "note"]);
+    let mut console_cols = vec!["case", "output", "peak Hz", "|H|", "unit", "note"];
+    if with_loads {
+        console_cols.insert(1, "load case");
+    }
+    let mut console = Table::new(&console_cols);
+    let tail = |r: &CaseResponse, row: &mut Vec<String>| {
+        if with_loads {
+            row.push(r.load_case.clone());
+        }
+    };
     for r in results {
         for (o, probe) in study.outputs.iter().enumerate() {
             for (i, &f) in frequencies.iter().enumerate() {
                 let h = r.response[i][o];
-                table.push(vec![
+                let mut row = vec![
                     r.case.clone(),
                     probe.name.clone(),
                     num(f),
                     num(h.norm()),
                     num(h.arg().to_degrees()),
                     units[o].clone(),
-                ]);
+                ];
+                tail(r, &mut row);
+                table.push(row);
             }
             for p in &r.peaks[o] {
                 let note = if p.at_rate_switch {
@@ -111,23 +151,29 @@ fn tables(
                 } else {
                     ""
                 };
-                peaks.push(vec![
+                let mut row = vec![
                     r.case.clone(),
                     probe.name.clone(),
                     num(p.frequency_hz),
                     num(p.magnitude),
                     num(p.phase_deg),
                     units[o].clone(),
-                    note.into(),
-                ]);
-                console.push(vec![
+                ];
+                tail(r, &mut row);
+                row.push(note.into());
+                peaks.push(row);
+                let mut line = vec![
                     r.case.clone(),
                     probe.name.clone(),
                     sig(p.frequency_hz, 4),
                     sig(p.magnitude, 4),
                     units[o].clone(),
                     note.into(),
-                ]);
+                ];
+                if with_loads {
+                    line.insert(1, r.load_case.clone());
+                }
+                console.push(line);
             }
         }
     }
@@ -149,7 +195,7 @@ fn output_plot(
         .iter()
         .zip(plot_r)
         .map(|(r, resp)| Series {
-            label: r.case.clone(),
+            label: label(study, r),
             points: plot_f
                 .iter()
                 .zip(resp)
@@ -167,7 +213,7 @@ fn output_plot(
                 .map(|p| Marker {
                     x: p.frequency_hz,
                     y: p.magnitude,
-                    label: format!("{} {} Hz", r.case, sig(p.frequency_hz, 3)),
+                    label: format!("{} {} Hz", label(study, r), sig(p.frequency_hz, 3)),
                 })
         })
         .collect();
@@ -183,10 +229,28 @@ fn output_plot(
     ))?)
 }
 
-/// Run the job on `grid` (the study's when `None`).
-pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, JobError> {
+/// A curve's label: the case, and the load case when the study has several.
+fn label(study: &Study, r: &CaseResponse) -> String {
+    if study.load_cases.len() > 1 {
+        format!("{} / {}", r.case, r.load_case)
+    } else {
+        r.case.clone()
+    }
+}
+
+/// Run the job on `grid` (the study's when `None`) for the load case named `load_case`
+/// (every load case when `None`).
+pub fn frf(
+    study: &Study,
+    grid: Option<&FrequencyGrid>,
+    load_case: Option<&str>,
+) -> Result<Artifacts, JobError> {
+    let loads: Vec<usize> = match load_case {
+        Some(name) => vec![study.load_case_named(name).map_err(JobError::Argument)?],
+        None => (0..study.load_cases.len()).collect(),
+    };
     let frequencies = grid.unwrap_or(&study.grid).frequencies();
-    let results = responses(study, &frequencies)?;
+    let results = responses_for(study, &frequencies, &loads)?;
     let units: Vec<String> = study
         .outputs
         .iter()
@@ -199,17 +263,19 @@ pub fn frf(study: &Study, grid: Option<&FrequencyGrid>) -> Result<Artifacts, Job
     // Plots are drawn through the grid's points and a dense log grid between them, so curves
     // between coarse samples (the thesis grid has 1 Hz steps over 5–30 Hz) show their peaks.
     let plot_f = plotting_grid(&frequencies);
-    let plot_r: Vec<Vec<Vec<Complex<f64>>>> = {
-        let model = study.model();
-        let load = model.unit_load_vector(&study.network, study.load.at);
-        study
-            .cases
-            .iter()
-            .map(|case| {
-                FrfEngine::new(&model, &study.network, case, &load, &study.outputs).sweep(&plot_f)
-            })
-            .collect::<Result<_, _>>()?
-    };
+    let np = study.outputs.len();
+    let mut plot_r: Vec<Vec<Vec<Complex<f64>>>> = Vec::with_capacity(results.len());
+    for engine in engines(study, &loads) {
+        let sweep = engine.sweep(&plot_f)?;
+        for l in 0..loads.len() {
+            plot_r.push(
+                sweep
+                    .iter()
+                    .map(|row| row[l * np..(l + 1) * np].to_vec())
+                    .collect(),
+            );
+        }
+    }
     for (o, probe) in study.outputs.iter().enumerate() {
         let svg = output_plot(study, o, &units[o], &results, &plot_f, &plot_r)?;
         out.file(format!("frf_{}.svg", probe.name), svg);

@@ -56,6 +56,16 @@ fn setup(study: &Study, opts: &SimulateOptions) -> Result<Simulation, JobError> 
     }
     if let Some(name) = &opts.case {
         sim.case = study.case_named(name).map_err(|m| bad(study, m))?;
+        let case = &study.cases[sim.case];
+        if case.rates.iter().any(|r| r.series_stiffness.is_some()) {
+            return Err(bad(
+                study,
+                format!(
+                    "--case: case `{name}` has a damper on end bushes (series_stiffness); \
+                     `simulate` does not integrate a Maxwell element, expected a case without one"
+                ),
+            ));
+        }
     }
     if let Some(seed) = opts.seed {
         match &mut sim.input {

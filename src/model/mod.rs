@@ -21,4 +21,6 @@ pub use network::{
     Attachment, Body, BodyKind, Connector, DampingCase, FlexibleBody, LowFrequencyRate, Network,
     RateSchedule,
 };
-pub use probe::{response_unit, ConnectorSet, Load, Probe, ProbeTarget, Quantity};
+pub use probe::{
+    response_unit, ConnectorSet, Load, LoadCase, LoadPoint, Probe, ProbeTarget, Quantity,
+};

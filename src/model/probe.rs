@@ -123,7 +123,60 @@ pub struct Load {
     pub at: Attachment,
 }
 
+/// Where a load case pushes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LoadPoint {
+    /// A vertical force at an attachment point.
+    Force(Attachment),
+    /// A pitch moment (positive nose up) on body number `.0`.
+    Moment(usize),
+}
+
+/// A named harmonic excitation: amplitude `force · (f / reference_hz)^exponent` at `point`
+/// (an engine's secondary out-of-balance force grows as f², exponent 2), and where an engine
+/// order is given, the band of frequencies it sweeps between two speeds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadCase {
+    /// Name measures refer to (`load_case = "…"`); `excitation` for the study's default.
+    pub name: String,
+    /// One line saying what it is.
+    pub description: String,
+    /// Where it pushes.
+    pub point: LoadPoint,
+    /// Amplitude at `reference_hz` (force, or moment for [`LoadPoint::Moment`]).
+    pub force: f64,
+    /// Frequency at which the amplitude is `force`, Hz (1 when `exponent` is 0).
+    pub reference_hz: f64,
+    /// Power of frequency the amplitude follows.
+    pub exponent: f64,
+    /// The band an engine order sweeps from idle to maximum speed, Hz: order · rpm / 60.
+    pub band_hz: Option<(f64, f64)>,
+}
+
+impl LoadCase {
+    /// The study's `[excitation]` as the default load case.
+    pub fn from_excitation(load: &Load) -> Self {
+        LoadCase {
+            name: "excitation".to_string(),
+            description: "[excitation]".to_string(),
+            point: LoadPoint::Force(load.at),
+            force: load.amplitude,
+            reference_hz: 1.0,
+            exponent: 0.0,
+            band_hz: None,
+        }
+    }
+}
+
 impl Model {
+    /// Generalised force vector of a unit amplitude of load case `case`.
+    pub fn load_case_vector(&self, network: &Network, case: &LoadCase) -> DVector<f64> {
+        match case.point {
+            LoadPoint::Force(at) => self.unit_load_vector(network, at),
+            LoadPoint::Moment(body) => self.unit_moment_vector(network, body),
+        }
+    }
+
     /// Row vector c with output = cᵀ x (before time derivatives). For a force output this is
     /// the summed deflection of its connectors, Σ b_j: the force itself weights each b_j by
     /// its complex stiffness, which depends on frequency — see [`Model::response_row`].

@@ -79,6 +79,7 @@ mod simulation;
 mod validate;
 mod validate_bodies;
 mod validate_estimates;
+mod validate_loads;
 mod validate_network;
 mod validate_shake;
 mod validator;
@@ -98,7 +99,7 @@ pub use shake_sections::{
 
 use crate::analysis::transient::{simulate, time_domain_case, TransientError, TransientRecord};
 use crate::model::nonlinear::Simulation;
-use crate::model::{check_restrained, DampingCase, Load, Model, Network, Probe};
+use crate::model::{check_restrained, DampingCase, Load, LoadCase, Model, Network, Probe};
 use crate::units::UnitSystem;
 
 /// A thesis figure the study reproduces, compared by `optimise summary`.
@@ -135,6 +136,8 @@ pub struct Study {
     pub cases: Vec<DampingCase>,
     /// The harmonic force.
     pub load: Load,
+    /// Every load case, `[excitation]` first (named `excitation`), then `[[load_cases]]`.
+    pub load_cases: Vec<LoadCase>,
     /// Outputs, in file order.
     pub outputs: Vec<Probe>,
     /// Frequency grid for `frf`.
@@ -218,6 +221,19 @@ impl Study {
 
     /// Index of a case named on the command line (`--case`), or the message that lists the
     /// cases (`Locator::case` does the same for names in the file).
+    pub fn load_case_index(&self, name: &str) -> Option<usize> {
+        self.load_cases.iter().position(|c| c.name == name)
+    }
+
+    pub fn load_case_named(&self, name: &str) -> Result<usize, String> {
+        self.load_case_index(name).ok_or_else(|| {
+            format!(
+                "--load-case: unknown load case `{name}`; the load cases are {}",
+                error::list(self.load_cases.iter().map(|c| c.name.as_str()))
+            )
+        })
+    }
+
     pub fn case_named(&self, name: &str) -> Result<usize, String> {
         self.case_index(name).ok_or_else(|| {
             format!(

@@ -30,6 +30,9 @@ pub struct StudyFile {
     #[serde(default)]
     pub cases: Vec<CaseSpec>,
     pub excitation: ExcitationSpec,
+    /// Further excitations beside `[excitation]` (engine orders, moments …).
+    #[serde(default)]
+    pub load_cases: Vec<LoadCaseSpec>,
     #[serde(default)]
     pub outputs: Vec<OutputSpec>,
     pub frequency: Option<FrequencySpec>,
@@ -148,19 +151,43 @@ pub struct ExcitationSpec {
     pub x: Option<Spanned<f64>>,
 }
 
+/// One `[[load_cases]]` entry: a force (or pitch moment) `force · (f / reference_hz)^exponent`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCaseSpec {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub description: String,
+    pub body: Spanned<String>,
+    pub x: Option<Spanned<f64>>,
+    /// `"z"` (default, a force) or `"pitch"` (a moment).
+    pub dof: Option<Spanned<String>>,
+    pub force: Spanned<f64>,
+    pub reference_hz: Option<Spanned<f64>>,
+    pub exponent: Option<Spanned<f64>>,
+    /// Engine order (2 for a four-cylinder's secondary force) with `rpm`.
+    pub order: Option<Spanned<f64>>,
+    /// Idle and maximum engine speed, rev/min.
+    pub rpm: Option<Spanned<Vec<f64>>>,
+}
+
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum QuantitySpec {
     Displacement,
     Velocity,
     Acceleration,
+    Force,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     pub name: Spanned<String>,
-    pub body: Spanned<String>,
+    /// The body a motion output looks at (not for `quantity = "force"`).
+    pub body: Option<Spanned<String>>,
+    /// The connectors whose forces a `quantity = "force"` output sums.
+    pub connectors: Option<Spanned<Vec<Spanned<String>>>>,
     pub dof: Option<Spanned<String>>,
     pub x: Option<Spanned<f64>>,
     pub relative_to: Option<Spanned<String>>,

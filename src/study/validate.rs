@@ -35,6 +35,7 @@ impl Validator<'_> {
         network.connectors = self.connectors(&network)?;
         let cases = self.cases(&network)?;
         let load = self.load(&network)?;
+        let load_cases = self.load_cases(&network, &load)?;
         let outputs = self.outputs(&network)?;
         let grid = self.grid()?;
         let summary_case = self.summary_case(&cases)?;
@@ -88,6 +89,7 @@ impl Validator<'_> {
                     units,
                     network: &network,
                     cases: &cases,
+                    outputs: &outputs,
                 }
                 .run(spec)?,
             ),
@@ -102,6 +104,7 @@ impl Validator<'_> {
             network,
             cases,
             load,
+            load_cases,
             outputs,
             grid,
             summary_case,

@@ -405,13 +405,36 @@ impl Validator<'_> {
             let name = self.identifier(&o.name, &format!("outputs[{i}].name"))?;
             self.unique(&mut seen, &o.name, &format!("outputs[{i}].name"))?;
             let key = format!("outputs.{name}");
-            let body = self.body_ref(net, &o.body, &format!("{key}.body"))?;
+            let quantity = match o.quantity.unwrap_or(schema::QuantitySpec::Acceleration) {
+                schema::QuantitySpec::Displacement => Quantity::Displacement,
+                schema::QuantitySpec::Velocity => Quantity::Velocity,
+                schema::QuantitySpec::Acceleration => Quantity::Acceleration,
+                schema::QuantitySpec::Force => {
+                    out.push(self.force_output(net, o, name, &key)?);
+                    continue;
+                }
+            };
+            if let Some(c) = &o.connectors {
+                return self.err(
+                    span(c),
+                    &format!("{key}.connectors"),
+                    "`connectors` belongs to a force output: add `quantity = \"force\"`",
+                );
+            }
+            let Some(o_body) = &o.body else {
+                return self.err(
+                    span(&o.name),
+                    &format!("{key}.body"),
+                    "a motion output needs `body` (or `quantity = \"force\"` with `connectors`)",
+                );
+            };
+            let body = self.body_ref(net, o_body, &format!("{key}.body"))?;
             let dof = o.dof.as_ref().map(|d| d.get_ref().as_str()).unwrap_or("z");
             let target = match dof {
                 "z" => {
                     let a = self.attachment(
                         net,
-                        &o.body,
+                        o_body,
                         o.x.as_ref(),
                         &format!("{key}.body"),
                         &format!("{key}.x"),
@@ -462,11 +485,6 @@ impl Validator<'_> {
                         format!("unknown DOF `{other}`: expected \"z\" or \"pitch\""),
                     );
                 }
-            };
-            let quantity = match o.quantity.unwrap_or(schema::QuantitySpec::Acceleration) {
-                schema::QuantitySpec::Displacement => Quantity::Displacement,
-                schema::QuantitySpec::Velocity => Quantity::Velocity,
-                schema::QuantitySpec::Acceleration => Quantity::Acceleration,
             };
             out.push(Probe {
                 name,
