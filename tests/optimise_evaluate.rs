@@ -42,8 +42,10 @@ fn shared_scans_give_the_one_by_one_values() {
                         normalise_static: false,
                         weighting: shake::analysis::comfort::weighting::Weighting::Wk,
                         road: None,
+                        load_case: 0,
                     };
-                    let alone = measure_value(&a.engine, probe, &m, force * factor).unwrap();
+                    let alone = measure_value(&a.engine, a.output_index(probe), &m, force * factor)
+                        .unwrap();
                     assert_eq!(c.response.as_ref(), Some(&alone));
                     probe += 1;
                 }

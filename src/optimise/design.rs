@@ -7,7 +7,7 @@
 //! the designs this module produces.
 
 use crate::analysis::decoupled::DecoupledEstimate;
-use crate::model::{Attachment, BodyKind, DampingCase, Load, Network, Probe};
+use crate::model::{Attachment, BodyKind, DampingCase, Load, LoadCase, Network, Probe};
 
 use super::problem::{ParameterPath, Problem, Target};
 
@@ -20,6 +20,8 @@ pub struct Baseline<'a> {
     pub cases: &'a [DampingCase],
     /// The harmonic force: where it acts and its amplitude.
     pub load: &'a Load,
+    /// Every load case, `[excitation]` first: a measure's `load_case` indexes these.
+    pub load_cases: &'a [LoadCase],
     /// Outputs a [`super::problem::Measure`] may name.
     pub outputs: &'a [Probe],
     /// Decoupled estimates damping-factor targets and constraints name.

@@ -9,7 +9,7 @@
 
 use crate::analysis::decoupled::decoupled;
 use crate::analysis::decoupled::DecoupledEstimate;
-use crate::analysis::frf::{FrfEngine, SingularAt};
+use crate::analysis::frf::{FrfEngine, LoadShape, SingularAt};
 use crate::analysis::peaks::{refined_peaks_of, Peak};
 use crate::model::{DampingCase, Model, Network, Probe};
 
@@ -83,12 +83,28 @@ pub struct Assembled {
     pub case: DampingCase,
     /// Model.
     pub model: Model,
-    /// FRF engine over the probes: objective output first, then response constraints in order.
+    /// FRF engine over the probes: objective output first, then response constraints in
+    /// order, under every load case in `loads` (one factorisation per frequency).
     pub engine: FrfEngine,
     /// The probes of `engine`.
     pub probes: Vec<Probe>,
-    /// Where the baseline's force acts.
-    pub load_at: crate::model::Attachment,
+    /// The load cases of `engine`, by index into the baseline's `load_cases`.
+    pub loads: Vec<usize>,
+    /// Per probe, its load case's slot in `loads`.
+    pub probe_load: Vec<usize>,
+}
+
+impl Assembled {
+    /// Index into `engine`'s outputs of probe `probe` under its own load case.
+    pub fn output_index(&self, probe: usize) -> usize {
+        self.probe_load[probe] * self.probes.len() + probe
+    }
+
+    /// The load shape probe `probe` responds to.
+    pub fn load_shape(&self, baseline: &super::Baseline, probe: usize) -> LoadShape {
+        let case = &baseline.load_cases[self.loads[self.probe_load[probe]]];
+        LoadShape::of(&self.model, &self.network, case)
+    }
 }
 
 /// Evaluates designs of a design space.
@@ -272,22 +288,40 @@ impl<'a> Evaluator<'a> {
         let problem = self.space.problem;
         let (network, case) = self.space.apply(x);
         let model = Model::assemble(&network);
-        let mut probes = vec![study.outputs[problem.objective.measure.output].clone()];
+        let om = &problem.objective.measure;
+        let mut probes = vec![study.outputs[om.output].clone()];
+        let mut load_of = vec![om.load_case];
         for c in &problem.constraints {
-            if let ConstraintKind::Response { probe, .. } = &c.kind {
+            if let ConstraintKind::Response {
+                probe, load_case, ..
+            } = &c.kind
+            {
                 probes.push(probe.clone());
+                load_of.push(*load_case);
             }
         }
         probes.extend(extra.iter().map(|m| study.outputs[m.output].clone()));
-        let load = model.unit_load_vector(&network, study.load.at);
-        let engine = FrfEngine::new(&model, &network, &case, &load, &probes);
+        load_of.extend(extra.iter().map(|m| m.load_case));
+        let mut loads: Vec<usize> = load_of.clone();
+        loads.sort_unstable();
+        loads.dedup();
+        let probe_load = load_of
+            .iter()
+            .map(|l| loads.iter().position(|m| m == l).unwrap_or(0))
+            .collect();
+        let shapes: Vec<LoadShape> = loads
+            .iter()
+            .map(|&l| LoadShape::of(&model, &network, &study.load_cases[l]))
+            .collect();
+        let engine = FrfEngine::with_loads(&model, &network, &case, &shapes, &probes);
         Assembled {
             network,
             case,
             model,
             engine,
             probes,
-            load_at: study.load.at,
+            loads,
+            probe_load,
         }
     }
 
@@ -305,7 +339,7 @@ impl<'a> Evaluator<'a> {
     ) -> Result<(Evaluation, Vec<MeasureValue>), SingularAt> {
         let a = self.assemble_with(x, extra);
         let problem = self.space.problem;
-        let force = self.space.baseline.load.amplitude.abs();
+        let load_cases = self.space.baseline.load_cases;
         let responses: Vec<(Measure, f64, f64)> = problem
             .constraints
             .iter()
@@ -314,6 +348,7 @@ impl<'a> Evaluator<'a> {
                     factor,
                     band_hz,
                     limit,
+                    load_case,
                     ..
                 } => Some((
                     Measure {
@@ -323,8 +358,9 @@ impl<'a> Evaluator<'a> {
                         normalise_static: false,
                         weighting: crate::analysis::comfort::weighting::Weighting::Wk,
                         road: None,
+                        load_case: *load_case,
                     },
-                    force * factor,
+                    load_cases[*load_case].force.abs() * factor,
                     *limit,
                 )),
                 _ => None,
@@ -339,7 +375,7 @@ impl<'a> Evaluator<'a> {
             .iter()
             .enumerate()
             .filter(|(_, (m, _))| m.road.is_none())
-            .map(|(k, (m, scale))| (k, *m, *scale))
+            .map(|(k, (m, scale))| (a.output_index(k), *m, *scale))
             .collect();
         let mut computed = measure_values(&a.engine, &plain)?.into_iter();
         let mut values = Vec::with_capacity(all.len());
@@ -412,12 +448,12 @@ impl<'a> Evaluator<'a> {
         if let Some(road) = &m.road {
             return road_measure(&network, &case, &model, &study.outputs[m.output], m, road);
         }
-        let load = model.unit_load_vector(&network, study.load.at);
-        let engine = FrfEngine::new(
+        let load = LoadShape::of(&model, &network, &study.load_cases[m.load_case]);
+        let engine = FrfEngine::with_loads(
             &model,
             &network,
             &case,
-            &load,
+            &[load],
             &study.outputs[m.output..=m.output],
         );
         measure_value(&engine, 0, m, 1.0)

@@ -144,6 +144,9 @@ pub struct Measure {
     pub weighting: Weighting,
     /// The road of a weighted r.m.s.
     pub road: Option<RoadInput>,
+    /// The load case the response is to (index into the baseline's `load_cases`; 0 is the
+    /// study's `[excitation]`).
+    pub load_case: usize,
 }
 
 /// The objective: a measure under one damping case.
@@ -169,6 +172,9 @@ pub enum ConstraintKind {
         band_hz: (f64, f64),
         /// Upper limit.
         limit: f64,
+        /// The load case the response is to (0: `[excitation]`); the value is scaled by
+        /// that load case's amplitude.
+        load_case: usize,
     },
     /// min ≤ η(estimate) ≤ max.
     DampingFactor {

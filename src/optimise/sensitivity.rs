@@ -17,11 +17,11 @@
 //! [`super::design`]; the gradients feed [`super::sqp`] and the sensitivity table of
 //! `commands::mounts`.
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::Complex;
 
 use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::SingularAt;
-use crate::model::{CaseDamping, Model};
+use crate::model::{CaseDamping, DampingCase, Model, Network};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator};
 
@@ -38,19 +38,23 @@ pub struct Gradients {
     pub constraints: Vec<Vec<Vec<f64>>>,
 }
 
-/// Matrix derivatives with respect to one unit-cube variable.
+/// The design a step either side of the current one in one unit-cube variable: the
+/// derivatives of Z(ω) and of a force output's row are their central differences.
 struct MatrixDerivative {
-    mass: DMatrix<f64>,
-    stiffness: DMatrix<f64>,
-    hysteretic: DMatrix<f64>,
-    plus: CaseDamping,
-    minus: CaseDamping,
+    plus: (Model, Network, DampingCase, CaseDamping),
+    minus: (Model, Network, DampingCase, CaseDamping),
     step: f64,
 }
 
 fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
     let space = &ev.space;
     let u = space.to_unit(x);
+    let side = |u: &[f64]| {
+        let (n, c) = space.apply(&space.to_physical(u));
+        let m = Model::assemble(&n);
+        let d = m.case_damping(&c);
+        (m, n, c, d)
+    };
     (0..x.len())
         .map(|j| {
             let h = 1e-6;
@@ -58,66 +62,46 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
             // One-sided at the bounds, where to_physical clamps.
             up[j] = (u[j] + h).min(1.0);
             um[j] = (u[j] - h).max(0.0);
-            let step = up[j] - um[j];
-            let (np, cp) = space.apply(&space.to_physical(&up));
-            let (nm, cm) = space.apply(&space.to_physical(&um));
-            let mp = Model::assemble(&np);
-            let mm = Model::assemble(&nm);
             MatrixDerivative {
-                mass: (&mp.mass - &mm.mass) / step,
-                stiffness: (&mp.stiffness - &mm.stiffness) / step,
-                hysteretic: (&mp.hysteretic - &mm.hysteretic) / step,
-                plus: mp.case_damping(&cp),
-                minus: mm.case_damping(&cm),
-                step,
+                plus: side(&up),
+                minus: side(&um),
+                step: up[j] - um[j],
             }
         })
         .collect()
 }
 
-fn dynamic_stiffness(model: &Model, c: &DMatrix<f64>, f: f64) -> DMatrix<C64> {
-    let w = 2.0 * std::f64::consts::PI * f;
-    DMatrix::from_fn(model.size(), model.size(), |i, j| {
-        C64::new(
-            model.stiffness[(i, j)] - w * w * model.mass[(i, j)],
-            w * c[(i, j)] + model.hysteretic[(i, j)],
-        )
-    })
-}
-
-/// H and dH/du_j of probe `probe` at frequency `f` (per unit force).
+/// H and dH/du_j of probe `probe` at frequency `f` (per unit of its load case): with
+/// H = rᵀx, Z x = F, Z y = r (Z symmetric), dH = (dr)ᵀx − yᵀ(dZ)x. Z includes the dampers on
+/// end bushes; r is (iω)^order·c for a motion, Σ k*_j b_j for a force (whose dr ≠ 0 when the
+/// design changes those connectors).
 fn response_gradient(
+    ev: &Evaluator,
     a: &Assembled,
     d: &[MatrixDerivative],
     probe: usize,
     f: f64,
 ) -> Result<(C64, Vec<C64>), SingularAt> {
     let damping = a.model.case_damping(&a.case);
-    let z = dynamic_stiffness(&a.model, damping.at(f), f);
+    let z = a.model.dynamic_stiffness(&damping, f);
     let lu = z.lu();
-    let load = a.model.unit_load_vector(&a.network, a.load_at);
-    let cvec = a.model.probe_vector(&a.network, a.probes[probe].target);
-    let to_c = |v: &DVector<f64>| v.map(|x| C64::new(x, 0.0));
-    let x = lu
-        .solve(&to_c(&load))
-        .ok_or(SingularAt { frequency_hz: f })?;
-    let y = lu
-        .solve(&to_c(&cvec))
-        .ok_or(SingularAt { frequency_hz: f })?;
-    let w = 2.0 * std::f64::consts::PI * f;
-    let s = C64::new(0.0, w).powu(u32::from(a.probes[probe].quantity.order()));
-    let h = s * (to_c(&cvec).transpose() * &x)[(0, 0)];
+    let shape = a.load_shape(&ev.space.baseline, probe);
+    let load = shape.vector.map(|v| C64::new(v * shape.amplitude(f), 0.0));
+    let p = &a.probes[probe];
+    let row = a.model.response_row(&a.network, &a.case.rates, p, f);
+    let x = lu.solve(&load).ok_or(SingularAt { frequency_hz: f })?;
+    let y = lu.solve(&row).ok_or(SingularAt { frequency_hz: f })?;
+    let h = (row.transpose() * &x)[(0, 0)];
     let grads = d
         .iter()
         .map(|dj| {
-            let dc = (dj.plus.at(f) - dj.minus.at(f)) / dj.step;
-            let dz = DMatrix::from_fn(a.model.size(), a.model.size(), |i, k| {
-                C64::new(
-                    dj.stiffness[(i, k)] - w * w * dj.mass[(i, k)],
-                    w * dc[(i, k)] + dj.hysteretic[(i, k)],
-                )
-            });
-            -s * (y.transpose() * dz * &x)[(0, 0)]
+            let (mp, np, cp, dp) = &dj.plus;
+            let (mm, nm, cm, dm) = &dj.minus;
+            let dz =
+                (mp.dynamic_stiffness(dp, f) - mm.dynamic_stiffness(dm, f)) / C64::from(dj.step);
+            let dr = (mp.response_row(np, &cp.rates, p, f) - mm.response_row(nm, &cm.rates, p, f))
+                / C64::from(dj.step);
+            (dr.transpose() * &x)[(0, 0)] - (y.transpose() * dz * &x)[(0, 0)]
         })
         .collect();
     Ok((h, grads))
@@ -133,7 +117,7 @@ pub fn magnitude_gradient(
 ) -> Result<(f64, Vec<f64>), SingularAt> {
     let a = ev.assemble(x);
     let d = derivatives(ev, x);
-    let (h, dh) = response_gradient(&a, &d, probe, f)?;
+    let (h, dh) = response_gradient(ev, &a, &d, probe, f)?;
     let mag = h.norm();
     Ok((mag, dh.iter().map(|g| (h.conj() * g).re / mag).collect()))
 }
@@ -209,7 +193,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let d = derivatives(ev, x);
     let n = x.len();
     let problem = ev.space.problem;
-    let force = ev.space.baseline.load.amplitude.abs();
+    let load_cases = ev.space.baseline.load_cases;
     // d(scaled |H|)/du at each point of a measure, including a static normalisation.
     let point_grads = |probe: usize,
                        points: &[(f64, f64)],
@@ -217,7 +201,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                        normalise: bool|
      -> Result<Vec<Vec<f64>>, SingularAt> {
         let (h0, dh0) = if normalise {
-            let (h, g) = response_gradient(&a, &d, probe, 0.0)?;
+            let (h, g) = response_gradient(ev, &a, &d, probe, 0.0)?;
             (
                 h.norm(),
                 g.iter()
@@ -230,7 +214,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
         points
             .iter()
             .map(|&(f, _)| {
-                let (h, g) = response_gradient(&a, &d, probe, f)?;
+                let (h, g) = response_gradient(ev, &a, &d, probe, f)?;
                 let m = h.norm();
                 Ok((0..n)
                     .map(|j| {
@@ -255,7 +239,13 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let mut probe = 1;
     for (c, cv) in problem.constraints.iter().zip(&eval.constraints) {
         match &c.kind {
-            ConstraintKind::Response { factor, limit, .. } => {
+            ConstraintKind::Response {
+                factor,
+                limit,
+                load_case,
+                ..
+            } => {
+                let force = load_cases[*load_case].force.abs();
                 let pts = &cv
                     .response
                     .as_ref()

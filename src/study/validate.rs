@@ -63,6 +63,7 @@ impl Validator<'_> {
             units,
             network: &network,
             outputs: &outputs,
+            load_cases: &load_cases,
             cases: &cases,
             decoupled: &decoupled,
             summary_case,

@@ -75,8 +75,12 @@ impl Context<'_> {
                 ),
             );
         }
+        let load_case = self.load_case(m.load_case.as_ref(), &format!("{key}.load_case"))?;
+        // An engine order's load case brings its band (idle to maximum speed).
+        let order_band = self.load_cases[load_case].band_hz;
         let band_hz = match &m.band_hz {
             Some(b) => self.band(b, &format!("{key}.band_hz"))?,
+            None if order_band.is_some() => order_band.unwrap_or_default(),
             None if objective => (10.0, 20.0),
             None => return self.err(0..0, key, "missing field `band_hz`"),
         };
@@ -98,6 +102,7 @@ impl Context<'_> {
             normalise_static,
             weighting,
             road,
+            load_case,
         })
     }
 

@@ -36,6 +36,7 @@ pub(in crate::study) struct Context<'a> {
     pub units: crate::units::UnitSystem,
     pub network: &'a Network,
     pub outputs: &'a [Probe],
+    pub load_cases: &'a [crate::model::LoadCase],
     pub cases: &'a [crate::model::DampingCase],
     pub decoupled: &'a [DecoupledEstimate],
     pub summary_case: usize,
@@ -74,6 +75,27 @@ impl Context<'_> {
         self.loc.output(self.outputs, name, key)
     }
 
+    /// The load case a measure names (`excitation` when none is given).
+    pub(super) fn load_case(&self, name: Option<&Spanned<String>>, key: &str) -> Result<usize> {
+        let Some(name) = name else { return Ok(0) };
+        match self
+            .load_cases
+            .iter()
+            .position(|c| &c.name == name.get_ref())
+        {
+            Some(i) => Ok(i),
+            None => self.err(
+                span(name),
+                key,
+                format!(
+                    "unknown load case `{}`: expected one of {}",
+                    name.get_ref(),
+                    super::error::list(self.load_cases.iter().map(|c| c.name.as_str()))
+                ),
+            ),
+        }
+    }
+
     pub(super) fn case(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
         self.loc.case(self.cases, name, key)
     }
@@ -92,6 +114,7 @@ impl super::Study {
             network: &self.network,
             cases: &self.cases,
             load: &self.load,
+            load_cases: &self.load_cases,
             outputs: &self.outputs,
             decoupled: &self.decoupled,
         }

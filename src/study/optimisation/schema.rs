@@ -121,6 +121,8 @@ pub(crate) struct MeasureSpec {
     pub(crate) road: Option<RoadSpec>,
     /// Only in `[objective]`: the design case.
     pub(crate) case: Option<Spanned<String>>,
+    /// The load case the response is to (default `excitation`, the `[excitation]`).
+    pub(crate) load_case: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -151,6 +153,8 @@ pub(crate) struct ConstraintSpec {
     pub(crate) max: Option<Spanned<f64>>,
     pub(crate) idle_hz: Option<Spanned<f64>>,
     pub(crate) ratio: Option<Spanned<f64>>,
+    /// For response constraints: the load case (default `excitation`).
+    pub(crate) load_case: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

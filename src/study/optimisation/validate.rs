@@ -207,6 +207,7 @@ impl Context<'_> {
             self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
         let band_hz = self.constraint_band(c, key)?;
         let limit = self.positive_limit(c, key)?;
+        let load_case = self.load_case(c.load_case.as_ref(), &format!("{key}.load_case"))?;
         let force = *c.kind.get_ref() == ConstraintKindSpec::TyreLoad;
         Ok(connectors
             .iter()
@@ -227,6 +228,7 @@ impl Context<'_> {
                         factor: if force { conn.stiffness } else { 1.0 },
                         band_hz,
                         limit,
+                        load_case,
                     },
                 }
             })
@@ -245,13 +247,20 @@ impl Context<'_> {
                     return self.err(span(&c.kind), &key, "missing field `output`");
                 };
                 let output = self.output(o, &format!("{key}.output"))?;
+                let load_case =
+                    self.load_case(c.load_case.as_ref(), &format!("{key}.load_case"))?;
+                let band_hz = match (&c.band_hz, self.load_cases[load_case].band_hz) {
+                    (None, Some(band)) => band,
+                    _ => self.constraint_band(c, &key)?,
+                };
                 Ok(vec![Constraint {
                     name,
                     kind: ConstraintKind::Response {
                         probe: self.outputs[output].clone(),
                         factor: 1.0,
-                        band_hz: self.constraint_band(c, &key)?,
+                        band_hz,
                         limit: self.positive_limit(c, &key)?,
+                        load_case,
                     },
                 }])
             }
