@@ -103,6 +103,10 @@ impl<'a> DesignSpace<'a> {
                     crate::analysis::decoupled::decoupled(net, case, e).damping_factor
                 }
                 Target::Path(p) => read_path(net, *p),
+                Target::SeriesStiffness(c) => case.rates[c[0]]
+                    .series_stiffness
+                    .or(net.connectors[c[0]].damping.series_stiffness)
+                    .unwrap_or(v.upper),
             })
             .collect()
     }
@@ -139,6 +143,11 @@ impl<'a> DesignSpace<'a> {
                 Target::Damping(cs) => {
                     for &c in cs {
                         case.rates[c] = crate::model::RateSchedule::constant(value);
+                    }
+                }
+                Target::SeriesStiffness(cs) => {
+                    for &c in cs {
+                        case.rates[c].series_stiffness = Some(value);
                     }
                 }
                 Target::AddedDamping(cs) => {

@@ -45,6 +45,8 @@ pub enum Target {
     },
     /// Any model parameter.
     Path(ParameterPath),
+    /// k_b of the end bushes of the dampers on these connectors (A.5), the same on each.
+    SeriesStiffness(Vec<usize>),
 }
 
 /// One design variable.

@@ -227,7 +227,14 @@ impl Validator<'_> {
         a: Attachment,
         key: &str,
     ) -> Result<f64> {
+        let strut = c
+            .damping
+            .as_ref()
+            .is_some_and(|d| d.get_ref().series_stiffness.is_some());
         let stiffness = match (&c.stiffness, &c.natural_frequency_hz) {
+            // A damper strut on end bushes (A.5) carries no spring of its own: its static
+            // stiffness is zero, its bushes and damper set its dynamic one.
+            (Some(k), None) if strut && k.get_ref().parts == [0.0] => 0.0,
             (Some(k), None) => self.parallel(
                 k,
                 &format!("{key}.stiffness"),

@@ -26,6 +26,7 @@ pub(crate) enum TargetSpec {
     AddedDamping,
     DampingFactor,
     Path,
+    SeriesStiffness,
 }
 
 /// `scale` of a variable.

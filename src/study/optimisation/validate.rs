@@ -61,6 +61,40 @@ impl Context<'_> {
                     connectors,
                 }
             }
+            TargetSpec::SeriesStiffness => {
+                let cs =
+                    self.connectors(&v.connectors, at.clone(), &format!("{key}.connectors"))?;
+                if *v.lower.get_ref() <= 0.0 {
+                    return self.err(
+                        span(&v.lower),
+                        &format!("{key}.lower"),
+                        format!(
+                            "expected an end-bush stiffness > 0 ({}), found {}",
+                            self.units.stiffness(),
+                            v.lower.get_ref()
+                        ),
+                    );
+                }
+                if v.as_built.is_none() {
+                    if let Some(&c) = cs.iter().find(|&&c| {
+                        self.network.connectors[c]
+                            .damping
+                            .series_stiffness
+                            .is_none()
+                    }) {
+                        return self.err(
+                            at,
+                            &format!("{key}.as_built"),
+                            format!(
+                                "connector `{}` has no end bushes as built: give its damping as \
+                                 {{ rate, series_stiffness }} or this variable an `as_built`",
+                                self.network.connectors[c].name
+                            ),
+                        );
+                    }
+                }
+                Target::SeriesStiffness(cs)
+            }
             TargetSpec::Path => {
                 let Some(p) = &v.path else {
                     return self.err(at, key, "target \"path\" needs `path`");
