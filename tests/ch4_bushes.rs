@@ -31,17 +31,10 @@ fn rep(s: &mut String, from: &str, to: &str) {
 }
 
 /// The shake study with the front damper as its own strut on bushes of rate `kb` in the
-/// `full` case (the mount keeping its inherent v_i1 = 4.8), and a force output summing the
-/// engine mounts and the strut. `kb = None`: the shipped study (damper rigid-ended).
+/// `full` case (the mount keeping its inherent v_i1 = 4.8), the study's engine_force_into_body
+/// output summing the strut too. `kb = None`: the shipped study (damper rigid-ended).
 fn study(kb: Option<f64>) -> Study {
     let mut s = SHAKE.to_string();
-    rep(
-        &mut s,
-        "[[outputs]]\nname = \"front_wheel_travel\"",
-        "[[outputs]]\nname = \"into_body\"\nquantity = \"force\"\n\
-         connectors = [\"engine_mount_front\", \"engine_mount_rear\"]\n\n\
-         [[outputs]]\nname = \"front_wheel_travel\"",
-    );
     if let Some(kb) = kb {
         let strut = format!(
             "[[connectors]]\nname = \"damper_front\"\nfrom = \"engine\"\nfrom_x = 4.17\n\
@@ -70,8 +63,9 @@ fn study(kb: Option<f64>) -> Study {
         }
         rep(
             &mut s,
-            "connectors = [\"engine_mount_front\", \"engine_mount_rear\"]\n\n[[outputs]]",
-            "connectors = [\"engine_mount_front\", \"engine_mount_rear\", \"damper_front\"]\n\n[[outputs]]",
+            "connectors = [\"engine_mount_front\", \"engine_mount_rear\"]\n\n[[outputs]]\nname = \"front_wheel_travel\"",
+            "connectors = [\"engine_mount_front\", \"engine_mount_rear\", \"damper_front\"]\n\n\
+             [[outputs]]\nname = \"front_wheel_travel\"",
         );
     }
     Study::from_str(&path(), &s).expect("the edited study is valid")
@@ -118,8 +112,8 @@ fn stiffer_end_bushes_lower_the_shake_peak_and_raise_high_frequency_force() {
     );
     assert!(pr < pf, "10–20 Hz body peak: 65° Shore {pr}, foam {pf}");
     let (fr, ff) = (
-        at(&rubber, "full", "into_body", 100.0),
-        at(&foam, "full", "into_body", 100.0),
+        at(&rubber, "full", "engine_force_into_body", 100.0),
+        at(&foam, "full", "engine_force_into_body", 100.0),
     );
     assert!(
         fr > ff,
@@ -129,7 +123,7 @@ fn stiffer_end_bushes_lower_the_shake_peak_and_raise_high_frequency_force() {
     // damper (the shipped study) gives the lowest peak and the most force.
     let rigid = study(None);
     let p0 = peak(&rigid, "full", "body_z", 10.0, 20.0);
-    let f0 = at(&rigid, "full", "into_body", 100.0);
+    let f0 = at(&rigid, "full", "engine_force_into_body", 100.0);
     assert!(p0 < pr && f0 > fr, "rigid-ended {p0} {f0}");
     assert!((pr / pf - 0.8666).abs() < 1e-3, "peak ratio {}", pr / pf);
     assert!((fr / ff - 1.1062).abs() < 1e-3, "force ratio {}", fr / ff);
@@ -159,7 +153,8 @@ fn engles_damping_costs_noise_at_high_frequency() {
     // thesis gives no figure ("some increase in noise transmission"); computed: ×6.99 with
     // rigid-ended dampers, ×1.21 on 65° Shore bushes — the bushes are what keep it small.
     let ratio = |s: &Study| {
-        at(s, "full", "into_body", 100.0) / at(s, "suspension_only", "into_body", 100.0)
+        at(s, "full", "engine_force_into_body", 100.0)
+            / at(s, "suspension_only", "engine_force_into_body", 100.0)
     };
     let rigid = ratio(&study(None));
     let rubber = ratio(&study(Some(1380.0)));
