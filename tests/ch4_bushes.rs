@@ -142,7 +142,10 @@ fn hydraulic_engine_damping_lowers_the_ten_to_twenty_hertz_mobility() {
     // Rigid-ended dampers (the thesis's model, §5: "no compliance in their end bushes") give
     // 65 %, a little above the claimed range; on 65° Shore bushes 43 %, inside it.
     assert!((rigid - 0.6495).abs() < 2e-3, "rigid-ended: {rigid}");
-    assert!((rubber - 0.4343).abs() < 2e-3, "65° Shore bushes: {rubber}");
+    assert!(
+        (100.0 * rubber - 43.43).abs() < 0.2,
+        "65° Shore bushes: {rubber}"
+    );
     assert!((0.30..=0.60).contains(&rubber));
 }
 

@@ -437,8 +437,8 @@ impl FrfEngine {
         let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
         let w = omega(f_hz);
         let c = &self.damping_rows[self.band(f_hz)];
-        for k in 0..n * n {
-            ws.a[k] = Complex::new(
+        for (k, a) in ws.a.iter_mut().enumerate() {
+            *a = Complex::new(
                 self.stiffness[k] - w * w * self.mass[k],
                 w * c[k] + self.hysteretic[k],
             );

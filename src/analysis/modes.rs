@@ -195,7 +195,9 @@ fn mac(mass: &DMatrix<f64>, phi: &[f64], psi: &[C64]) -> f64 {
     cross.norm_sqr() / (pp * qq.re)
 }
 
-/// Damped modes of `case`, one per undamped mode, in the order of `undamped`.
+/// Damped modes of `case`, one per undamped mode, in the order of `undamped`. A damper on
+/// end bushes (a Maxwell element) enters as rigid-ended: its bushes' internal state is not
+/// in the 2n state-space form (`modes` says so in its console note).
 pub fn damped_modes(
     model: &Model,
     case: &DampingCase,
@@ -207,7 +209,8 @@ pub fn damped_modes(
     let mut taken: Vec<Vec<bool>> = Vec::new();
     let mut out = Vec::with_capacity(undamped.len());
     for (j, mode) in undamped.iter().enumerate() {
-        let c = damping.at(mode.frequency_hz);
+        let rigid_ended = damping.rigid_ended_at(model, mode.frequency_hz);
+        let c = &rigid_ended;
         // Regimes are numbered by how many switching frequencies lie at or below the mode.
         let key = damping
             .switching_frequencies()

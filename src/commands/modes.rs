@@ -102,6 +102,20 @@ pub fn modes(study: &Study) -> Result<Artifacts, JobError> {
     out.file("modes.csv", table.to_csv());
     out.file("mode_shapes.csv", shapes(&model, &und).to_csv());
     out.console = format!("{}: modes\n{}", study.name, console.to_text());
+    let bushed: Vec<&str> = study
+        .cases
+        .iter()
+        .filter(|c| c.rates.iter().any(|r| r.series_stiffness.is_some()))
+        .map(|c| c.name.as_str())
+        .collect();
+    if !bushed.is_empty() {
+        out.console.push_str(&format!(
+            "\nnote: in case(s) {}, dampers on end bushes enter the damped modes as rigid-ended \
+             (the bushes' internal state is not in the 2n state-space form); frf and mounts \
+             solve them exactly.",
+            bushed.join(", ")
+        ));
+    }
     Ok(out)
 }
 

@@ -86,6 +86,18 @@ impl CaseDamping {
         &self.edges
     }
 
+    /// C at `f_hz` with every damper on end bushes taken as rigid-ended (k_b → ∞): the
+    /// viscous matrix a quadratic eigenproblem can hold. A Maxwell element needs an internal
+    /// state the 2n state-space form does not have; the damped modes use this and say so.
+    pub fn rigid_ended_at(&self, model: &Model, f_hz: f64) -> DMatrix<f64> {
+        let mut c = self.at(f_hz).clone();
+        for d in &self.series {
+            let b = &model.incidence[d.connector];
+            c += (b * b.transpose()) * d.rate.at(f_hz);
+        }
+        c
+    }
+
     /// The dampers on end bushes, which [`CaseDamping::at`] leaves out.
     pub fn series_dampers(&self) -> &[SeriesDamper] {
         &self.series
