@@ -17,11 +17,11 @@
 //! [`super::design`]; the gradients feed [`super::sqp`] and the sensitivity table of
 //! `commands::mounts`.
 
-use nalgebra::Complex;
+use nalgebra::{Complex, DMatrix};
 
 use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::SingularAt;
-use crate::model::{CaseDamping, DampingCase, Model, Network};
+use crate::model::{CaseDamping, DampingCase, Model, Network, Quantity};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator};
 
@@ -38,9 +38,13 @@ pub struct Gradients {
     pub constraints: Vec<Vec<Vec<f64>>>,
 }
 
-/// The design a step either side of the current one in one unit-cube variable: the
-/// derivatives of Z(ω) and of a force output's row are their central differences.
+/// Matrix derivatives with respect to one unit-cube variable, and the designs a step either
+/// side (for the terms that are not affine in the matrices: dampers on end bushes and the
+/// rows of force outputs).
 struct MatrixDerivative {
+    mass: DMatrix<f64>,
+    stiffness: DMatrix<f64>,
+    hysteretic: DMatrix<f64>,
     plus: (Model, Network, DampingCase, CaseDamping),
     minus: (Model, Network, DampingCase, CaseDamping),
     step: f64,
@@ -62,19 +66,55 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
             // One-sided at the bounds, where to_physical clamps.
             up[j] = (u[j] + h).min(1.0);
             um[j] = (u[j] - h).max(0.0);
+            let step = up[j] - um[j];
+            let (plus, minus) = (side(&up), side(&um));
             MatrixDerivative {
-                plus: side(&up),
-                minus: side(&um),
-                step: up[j] - um[j],
+                mass: (&plus.0.mass - &minus.0.mass) / step,
+                stiffness: (&plus.0.stiffness - &minus.0.stiffness) / step,
+                hysteretic: (&plus.0.hysteretic - &minus.0.hysteretic) / step,
+                plus,
+                minus,
+                step,
             }
         })
         .collect()
 }
 
-/// H and dH/du_j of probe `probe` at frequency `f` (per unit of its load case): with
-/// H = rᵀx, Z x = F, Z y = r (Z symmetric), dH = (dr)ᵀx − yᵀ(dZ)x. Z includes the dampers on
-/// end bushes; r is (iω)^order·c for a motion, Σ k*_j b_j for a force (whose dr ≠ 0 when the
-/// design changes those connectors).
+/// The series dampers' part of Z at `f`: Σ k*_j(ω) b_j b_jᵀ.
+fn series_part(model: &Model, damping: &CaseDamping, f: f64) -> DMatrix<C64> {
+    let n = model.size();
+    let mut z = DMatrix::zeros(n, n);
+    for d in damping.series_dampers() {
+        let b = model.incidence[d.connector].map(|v| C64::new(v, 0.0));
+        z += (&b * b.transpose()) * d.rate.complex_stiffness(f);
+    }
+    z
+}
+
+/// dZ/du_j at `f`: the affine parts from the matrix differences, the series dampers from the
+/// designs either side.
+fn dynamic_stiffness_derivative(dj: &MatrixDerivative, f: f64) -> DMatrix<C64> {
+    let w = 2.0 * std::f64::consts::PI * f;
+    let dc = (dj.plus.3.at(f) - dj.minus.3.at(f)) / dj.step;
+    let n = dj.mass.nrows();
+    let mut dz = DMatrix::from_fn(n, n, |i, k| {
+        C64::new(
+            dj.stiffness[(i, k)] - w * w * dj.mass[(i, k)],
+            w * dc[(i, k)] + dj.hysteretic[(i, k)],
+        )
+    });
+    let (sp, sm) = (dj.plus.3.series_dampers(), dj.minus.3.series_dampers());
+    if !sp.is_empty() || !sm.is_empty() {
+        dz += (series_part(&dj.plus.0, &dj.plus.3, f) - series_part(&dj.minus.0, &dj.minus.3, f))
+            / C64::from(dj.step);
+    }
+    dz
+}
+
+/// H and dH/du_j of probe `probe` at frequency `f` (per unit of its load case). The adjoint:
+/// with H = s·cᵀx, Z x = F, Z y = c (Z symmetric), dH = −s·yᵀ(dZ)x for a motion (s = (iω)^p);
+/// for a force output H = rᵀx with r = Σ k*_j b_j, Z y = r, dH = (dr)ᵀx − yᵀ(dZ)x (dr ≠ 0
+/// when the design changes those connectors). Z includes the dampers on end bushes.
 fn response_gradient(
     ev: &Evaluator,
     a: &Assembled,
@@ -86,22 +126,36 @@ fn response_gradient(
     let z = a.model.dynamic_stiffness(&damping, f);
     let lu = z.lu();
     let shape = a.load_shape(&ev.space.baseline, probe);
-    let load = shape.vector.map(|v| C64::new(v * shape.amplitude(f), 0.0));
+    let amplitude = shape.amplitude(f);
+    let load = shape.vector.map(|v| C64::new(v * amplitude, 0.0));
     let p = &a.probes[probe];
-    let row = a.model.response_row(&a.network, &a.case.rates, p, f);
     let x = lu.solve(&load).ok_or(SingularAt { frequency_hz: f })?;
+    let force = p.quantity == Quantity::Force;
+    let (row, s) = if force {
+        let r = a.model.response_row(&a.network, &a.case.rates, p, f);
+        (r, C64::new(1.0, 0.0))
+    } else {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let c = a.model.probe_vector(&a.network, p.target);
+        (
+            c.map(|v| C64::new(v, 0.0)),
+            C64::new(0.0, w).powu(u32::from(p.quantity.order())),
+        )
+    };
     let y = lu.solve(&row).ok_or(SingularAt { frequency_hz: f })?;
-    let h = (row.transpose() * &x)[(0, 0)];
+    let h = s * (row.transpose() * &x)[(0, 0)];
     let grads = d
         .iter()
         .map(|dj| {
-            let (mp, np, cp, dp) = &dj.plus;
-            let (mm, nm, cm, dm) = &dj.minus;
-            let dz =
-                (mp.dynamic_stiffness(dp, f) - mm.dynamic_stiffness(dm, f)) / C64::from(dj.step);
+            let dz = dynamic_stiffness_derivative(dj, f);
+            let adjoint = -s * (y.transpose() * dz * &x)[(0, 0)];
+            if !force {
+                return adjoint;
+            }
+            let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
             let dr = (mp.response_row(np, &cp.rates, p, f) - mm.response_row(nm, &cm.rates, p, f))
                 / C64::from(dj.step);
-            (dr.transpose() * &x)[(0, 0)] - (y.transpose() * dz * &x)[(0, 0)]
+            (dr.transpose() * &x)[(0, 0)] + adjoint
         })
         .collect();
     Ok((h, grads))
