@@ -16,9 +16,12 @@ use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
 use crate::linalg::solve_in_place;
-use crate::model::{
-    CaseDamping, Connector, DampingCase, LoadCase, Model, Network, Probe, ProbeTarget, RateSchedule,
-};
+
+mod general;
+mod shapes;
+use crate::model::{CaseDamping, DampingCase, Model, Network, Probe, RateSchedule};
+use shapes::ForceTerm;
+pub use shapes::LoadShape;
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
 #[derive(Clone, Debug)]
@@ -44,56 +47,6 @@ pub struct FrfEngine {
     /// True when the SIMD lockstep sweeps apply: one load of constant amplitude, no series
     /// damper and no force output (their terms are complex functions of ω per point).
     lockstep: bool,
-}
-
-/// One load case's right-hand side: a generalised force vector of unit amplitude at
-/// `reference_hz`, scaled at f by (f / reference_hz)^exponent (an engine's out-of-balance
-/// force grows as f², exponent 2).
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoadShape {
-    /// Generalised force of a unit force (or moment) at the reference frequency.
-    pub vector: DVector<f64>,
-    /// Frequency at which the amplitude is one, Hz (ignored when `exponent` is 0).
-    pub reference_hz: f64,
-    /// Power of frequency the amplitude follows.
-    pub exponent: f64,
-}
-
-impl LoadShape {
-    /// A load whose amplitude does not change with frequency (the thesis's P3).
-    pub fn constant(vector: DVector<f64>) -> Self {
-        LoadShape {
-            vector,
-            reference_hz: 1.0,
-            exponent: 0.0,
-        }
-    }
-
-    /// A load case's shape: its unit-amplitude vector and its frequency law.
-    pub fn of(model: &Model, network: &Network, case: &LoadCase) -> Self {
-        LoadShape {
-            vector: model.load_case_vector(network, case),
-            reference_hz: case.reference_hz,
-            exponent: case.exponent,
-        }
-    }
-
-    /// Amplitude at `f_hz` relative to the one at the reference frequency.
-    pub fn amplitude(&self, f_hz: f64) -> f64 {
-        if self.exponent == 0.0 {
-            1.0
-        } else {
-            (f_hz / self.reference_hz).powf(self.exponent)
-        }
-    }
-}
-
-/// One connector's part of a force output.
-#[derive(Clone, Debug)]
-struct ForceTerm {
-    incidence: Vec<f64>,
-    connector: Connector,
-    rate: RateSchedule,
 }
 
 /// Buffers for one evaluation, reused across frequencies.
@@ -201,75 +154,6 @@ impl FrfEngine {
     ) -> FrfEngine {
         let loads = [LoadShape::constant(load_vector.clone())];
         FrfEngine::with_loads(model, network, case, &loads, probes)
-    }
-
-    /// Prepare the response of `probes` to each of `loads` (at least one), all solved on one
-    /// factorisation of Z per frequency. Output `o` of load `l` is output index
-    /// `l * probes.len() + o`.
-    ///
-    /// # Panics
-    /// When `loads` is empty.
-    pub fn with_loads(
-        model: &Model,
-        network: &Network,
-        case: &DampingCase,
-        loads: &[LoadShape],
-        probes: &[Probe],
-    ) -> FrfEngine {
-        assert!(!loads.is_empty(), "FrfEngine::with_loads: no load");
-        let damping = model.case_damping(case);
-        let series: Vec<(Vec<f64>, RateSchedule)> = damping
-            .series_dampers()
-            .iter()
-            .map(|d| {
-                let b = &model.incidence[d.connector];
-                (row_major(&(b * b.transpose())), d.rate)
-            })
-            .collect();
-        let forces: Vec<Vec<ForceTerm>> = probes
-            .iter()
-            .map(|p| match p.target {
-                ProbeTarget::Force(set) => set
-                    .indices()
-                    .map(|j| ForceTerm {
-                        incidence: model.incidence[j].iter().copied().collect(),
-                        connector: network.connectors[j].clone(),
-                        rate: case.rates[j],
-                    })
-                    .collect(),
-                _ => Vec::new(),
-            })
-            .collect();
-        let lockstep = loads.len() == 1
-            && loads[0].exponent == 0.0
-            && series.is_empty()
-            && forces.iter().all(Vec::is_empty);
-        // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
-        // the band lookup in `band` picks exactly the matrix `at` would.
-        let damping_rows = std::iter::once(f64::NEG_INFINITY)
-            .chain(damping.switching_frequencies().iter().copied())
-            .map(|f| row_major(damping.at(f)))
-            .collect();
-        FrfEngine {
-            n: model.size(),
-            mass: row_major(&model.mass),
-            stiffness: row_major(&model.stiffness),
-            hysteretic: row_major(&model.hysteretic),
-            damping,
-            damping_rows,
-            load: loads[0].vector.iter().copied().collect(),
-            loads: loads.to_vec(),
-            forces,
-            series,
-            lockstep,
-            probes: probes
-                .iter()
-                .map(|p| {
-                    let c = model.probe_vector(network, p.target);
-                    (c.iter().copied().collect(), p.quantity.order())
-                })
-                .collect(),
-        }
     }
 
     /// Number of DOFs.
@@ -422,65 +306,6 @@ impl FrfEngine {
             }
         };
         with_fma(|| project_all(&ws.x, out));
-        Ok(())
-    }
-
-    /// Z with the series dampers, and every load's right-hand side at its amplitude, solved
-    /// on one factorisation; then every (load, output) pair projected. The general path:
-    /// several loads, series dampers, force outputs.
-    fn outputs_general(
-        &self,
-        f_hz: f64,
-        ws: &mut Workspace,
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
-        let w = omega(f_hz);
-        let c = &self.damping_rows[self.band(f_hz)];
-        for (k, a) in ws.a.iter_mut().enumerate() {
-            *a = Complex::new(
-                self.stiffness[k] - w * w * self.mass[k],
-                w * c[k] + self.hysteretic[k],
-            );
-        }
-        for (outer, rate) in &self.series {
-            let ks = rate.complex_stiffness(f_hz);
-            for (a, &b) in ws.a.iter_mut().zip(outer) {
-                *a += ks * b;
-            }
-        }
-        for (l, load) in self.loads.iter().enumerate() {
-            let s = load.amplitude(f_hz);
-            for i in 0..n {
-                ws.many[i * nl + l] = Complex::new(load.vector[i] * s, 0.0);
-            }
-        }
-        if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many, nl) {
-            return Err(SingularAt { frequency_hz: f_hz });
-        }
-        for l in 0..nl {
-            let x = |i: usize| ws.many[i * nl + l];
-            for (o, ((c, order), terms)) in self.probes.iter().zip(&self.forces).enumerate() {
-                out[l * np + o] = if terms.is_empty() {
-                    let y: Complex<f64> = c
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &ci)| ci != 0.0)
-                        .map(|(i, &ci)| x(i) * ci)
-                        .sum();
-                    y * Complex::new(0.0, w).powu(u32::from(*order))
-                } else {
-                    terms
-                        .iter()
-                        .map(|t| {
-                            let d: Complex<f64> =
-                                t.incidence.iter().enumerate().map(|(i, &b)| x(i) * b).sum();
-                            t.connector.complex_stiffness(&t.rate, f_hz) * d
-                        })
-                        .sum()
-                };
-            }
-        }
         Ok(())
     }
 

@@ -1,0 +1,141 @@
+//! The general point solve of [`FrfEngine`]: several load cases on one factorisation, dampers
+//! on end bushes (complex stiffness per frequency) and force outputs — everything the SIMD
+//! lockstep sweeps do not hold.
+//!
+//! Neighbours: part of `analysis::frf`; uses `linalg`, `model`.
+
+use nalgebra::Complex;
+
+use super::shapes::{ForceTerm, LoadShape};
+use super::{omega, row_major, FrfEngine, SingularAt, Workspace};
+use crate::model::{DampingCase, Model, Network, Probe, ProbeTarget, RateSchedule};
+
+impl FrfEngine {
+    /// Prepare the response of `probes` to each of `loads` (at least one), all solved on one
+    /// factorisation of Z per frequency. Output `o` of load `l` is output index
+    /// `l * probes.len() + o`.
+    ///
+    /// # Panics
+    /// When `loads` is empty.
+    pub fn with_loads(
+        model: &Model,
+        network: &Network,
+        case: &DampingCase,
+        loads: &[LoadShape],
+        probes: &[Probe],
+    ) -> FrfEngine {
+        assert!(!loads.is_empty(), "FrfEngine::with_loads: no load");
+        let damping = model.case_damping(case);
+        let series: Vec<(Vec<f64>, RateSchedule)> = damping
+            .series_dampers()
+            .iter()
+            .map(|d| {
+                let b = &model.incidence[d.connector];
+                (row_major(&(b * b.transpose())), d.rate)
+            })
+            .collect();
+        let forces: Vec<Vec<ForceTerm>> = probes
+            .iter()
+            .map(|p| match p.target {
+                ProbeTarget::Force(set) => set
+                    .indices()
+                    .map(|j| ForceTerm {
+                        incidence: model.incidence[j].iter().copied().collect(),
+                        connector: network.connectors[j].clone(),
+                        rate: case.rates[j],
+                    })
+                    .collect(),
+                _ => Vec::new(),
+            })
+            .collect();
+        let lockstep = loads.len() == 1
+            && loads[0].exponent == 0.0
+            && series.is_empty()
+            && forces.iter().all(Vec::is_empty);
+        // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
+        // the band lookup in `band` picks exactly the matrix `at` would.
+        let damping_rows = std::iter::once(f64::NEG_INFINITY)
+            .chain(damping.switching_frequencies().iter().copied())
+            .map(|f| row_major(damping.at(f)))
+            .collect();
+        FrfEngine {
+            n: model.size(),
+            mass: row_major(&model.mass),
+            stiffness: row_major(&model.stiffness),
+            hysteretic: row_major(&model.hysteretic),
+            damping,
+            damping_rows,
+            load: loads[0].vector.iter().copied().collect(),
+            loads: loads.to_vec(),
+            forces,
+            series,
+            lockstep,
+            probes: probes
+                .iter()
+                .map(|p| {
+                    let c = model.probe_vector(network, p.target);
+                    (c.iter().copied().collect(), p.quantity.order())
+                })
+                .collect(),
+        }
+    }
+
+    /// Z with the series dampers, and every load's right-hand side at its amplitude, solved
+    /// on one factorisation; then every (load, output) pair projected. The general path:
+    /// several loads, series dampers, force outputs.
+    pub(super) fn outputs_general(
+        &self,
+        f_hz: f64,
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
+        let w = omega(f_hz);
+        let c = &self.damping_rows[self.band(f_hz)];
+        for (k, a) in ws.a.iter_mut().enumerate() {
+            *a = Complex::new(
+                self.stiffness[k] - w * w * self.mass[k],
+                w * c[k] + self.hysteretic[k],
+            );
+        }
+        for (outer, rate) in &self.series {
+            let ks = rate.complex_stiffness(f_hz);
+            for (a, &b) in ws.a.iter_mut().zip(outer) {
+                *a += ks * b;
+            }
+        }
+        for (l, load) in self.loads.iter().enumerate() {
+            let s = load.amplitude(f_hz);
+            for i in 0..n {
+                ws.many[i * nl + l] = Complex::new(load.vector[i] * s, 0.0);
+            }
+        }
+        if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many, nl) {
+            return Err(SingularAt { frequency_hz: f_hz });
+        }
+        for l in 0..nl {
+            let x = |i: usize| ws.many[i * nl + l];
+            for (o, ((c, order), terms)) in self.probes.iter().zip(&self.forces).enumerate() {
+                out[l * np + o] = if terms.is_empty() {
+                    let y: Complex<f64> = c
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, &ci)| ci != 0.0)
+                        .map(|(i, &ci)| x(i) * ci)
+                        .sum();
+                    y * Complex::new(0.0, w).powu(u32::from(*order))
+                } else {
+                    terms
+                        .iter()
+                        .map(|t| {
+                            let d: Complex<f64> =
+                                t.incidence.iter().enumerate().map(|(i, &b)| x(i) * b).sum();
+                            t.connector.complex_stiffness(&t.rate, f_hz) * d
+                        })
+                        .sum()
+                };
+            }
+        }
+        Ok(())
+    }
+}
