@@ -16,7 +16,12 @@ use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
 use crate::linalg::lanes::{Avx2, Avx512, Pair};
 use crate::linalg::solve_in_place;
-use crate::model::{CaseDamping, DampingCase, Model, Network, Probe};
+
+mod general;
+mod shapes;
+use crate::model::{CaseDamping, DampingCase, Model, Network, Probe, RateSchedule};
+use shapes::ForceTerm;
+pub use shapes::LoadShape;
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
 #[derive(Clone, Debug)]
@@ -28,10 +33,20 @@ pub struct FrfEngine {
     damping: CaseDamping,
     /// `damping.at(f)` for each band between the switching frequencies, row-major.
     damping_rows: Vec<Vec<f64>>,
-    /// Generalised force of a unit load (the response is per unit force).
+    /// Generalised force of a unit load (the response is per unit force): the first of
+    /// `loads`, which the lockstep sweeps use.
     load: Vec<f64>,
+    /// Every load case's right-hand side, solved together on one factorisation of Z.
+    loads: Vec<LoadShape>,
     /// Output row vectors and derivative orders.
     probes: Vec<(Vec<f64>, u8)>,
+    /// Per output, the connectors whose forces it sums (empty for a motion output).
+    forces: Vec<Vec<ForceTerm>>,
+    /// Dampers on end bushes: b bᵀ row-major and the rate, added to Z per frequency.
+    series: Vec<(Vec<f64>, RateSchedule)>,
+    /// True when the SIMD lockstep sweeps apply: one load of constant amplitude, no series
+    /// damper and no force output (their terms are complex functions of ω per point).
+    lockstep: bool,
 }
 
 /// Buffers for one evaluation, reused across frequencies.
@@ -39,6 +54,10 @@ pub struct FrfEngine {
 pub struct Workspace {
     a: Vec<Complex<f64>>,
     x: Vec<Complex<f64>>,
+    /// n × loads displacements, row-major, for the several-load path.
+    many: Vec<Complex<f64>>,
+    /// Every output at one point, for [`FrfEngine::output`] on the several-load path.
+    all: Vec<Complex<f64>>,
 }
 
 /// The dynamic stiffness matrix is singular at this frequency (an undamped resonance hit
@@ -133,29 +152,8 @@ impl FrfEngine {
         load_vector: &DVector<f64>,
         probes: &[Probe],
     ) -> FrfEngine {
-        let damping = model.case_damping(case);
-        // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
-        // the band lookup in `band` picks exactly the matrix `at` would.
-        let damping_rows = std::iter::once(f64::NEG_INFINITY)
-            .chain(damping.switching_frequencies().iter().copied())
-            .map(|f| row_major(damping.at(f)))
-            .collect();
-        FrfEngine {
-            n: model.size(),
-            mass: row_major(&model.mass),
-            stiffness: row_major(&model.stiffness),
-            hysteretic: row_major(&model.hysteretic),
-            damping,
-            damping_rows,
-            load: load_vector.iter().copied().collect(),
-            probes: probes
-                .iter()
-                .map(|p| {
-                    let c = model.probe_vector(network, p.target);
-                    (c.iter().copied().collect(), p.quantity.order())
-                })
-                .collect(),
-        }
+        let loads = [LoadShape::constant(load_vector.clone())];
+        FrfEngine::with_loads(model, network, case, &loads, probes)
     }
 
     /// Number of DOFs.
@@ -163,9 +161,14 @@ impl FrfEngine {
         self.n
     }
 
-    /// Number of outputs.
+    /// Number of outputs: every probe under every load case.
     pub fn output_count(&self) -> usize {
-        self.probes.len()
+        self.probes.len() * self.loads.len()
+    }
+
+    /// Number of load cases.
+    pub fn load_count(&self) -> usize {
+        self.loads.len()
     }
 
     /// Frequencies where the case's damping rates switch.
@@ -178,6 +181,8 @@ impl FrfEngine {
         Workspace {
             a: vec![Complex::new(0.0, 0.0); self.n * self.n],
             x: vec![Complex::new(0.0, 0.0); self.n],
+            many: vec![Complex::new(0.0, 0.0); self.n * self.loads.len()],
+            all: vec![Complex::new(0.0, 0.0); self.output_count()],
         }
     }
 
@@ -289,6 +294,9 @@ impl FrfEngine {
         ws: &mut Workspace,
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
+        if !self.lockstep {
+            return self.outputs_general(f_hz, ws, out);
+        }
         if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
@@ -308,6 +316,13 @@ impl FrfEngine {
         index: usize,
         ws: &mut Workspace,
     ) -> Result<Complex<f64>, SingularAt> {
+        if !self.lockstep {
+            let mut all = std::mem::take(&mut ws.all);
+            let solved = self.outputs_general(f_hz, ws, &mut all);
+            let value = all[index];
+            ws.all = all;
+            return solved.map(|()| value);
+        }
         if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
@@ -352,7 +367,7 @@ impl FrfEngine {
     /// assert!(h[2][0].norm() < h[0][0].norm()); // above resonance (3.2 Hz) it falls
     /// ```
     pub fn sweep(&self, frequencies: &[f64]) -> Result<Vec<Vec<Complex<f64>>>, SingularAt> {
-        let no = self.probes.len();
+        let no = self.output_count();
         let mut flat = vec![Complex::new(0.0, 0.0); frequencies.len() * no];
         self.sweep_into(frequencies, &mut flat)?;
         if no == 0 {
@@ -381,7 +396,7 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
         const CHUNK: usize = 256;
-        let no = self.probes.len();
+        let no = self.output_count();
         assert_eq!(
             out.len(),
             frequencies.len() * no,
@@ -405,7 +420,7 @@ impl FrfEngine {
     /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
     fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         #[cfg(target_arch = "x86_64")]
-        if self.n <= LOCKSTEP_MAX_DOF {
+        if self.lockstep && self.n <= LOCKSTEP_MAX_DOF {
             use std::arch::is_x86_feature_detected as has;
             if has!("avx512f") && has!("fma") {
                 // SAFETY: the CPU has AVX-512F and FMA.
@@ -426,7 +441,7 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
         let mut ws = self.workspace();
-        let no = self.probes.len();
+        let no = self.output_count();
         for (i, &f) in fs.iter().enumerate() {
             self.outputs_into(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
         }

@@ -7,7 +7,7 @@
 //! the designs this module produces.
 
 use crate::analysis::decoupled::DecoupledEstimate;
-use crate::model::{Attachment, BodyKind, DampingCase, Load, Network, Probe};
+use crate::model::{Attachment, BodyKind, DampingCase, Load, LoadCase, Network, Probe};
 
 use super::problem::{ParameterPath, Problem, Target};
 
@@ -20,6 +20,8 @@ pub struct Baseline<'a> {
     pub cases: &'a [DampingCase],
     /// The harmonic force: where it acts and its amplitude.
     pub load: &'a Load,
+    /// Every load case, `[excitation]` first: a measure's `load_case` indexes these.
+    pub load_cases: &'a [LoadCase],
     /// Outputs a [`super::problem::Measure`] may name.
     pub outputs: &'a [Probe],
     /// Decoupled estimates damping-factor targets and constraints name.
@@ -101,6 +103,10 @@ impl<'a> DesignSpace<'a> {
                     crate::analysis::decoupled::decoupled(net, case, e).damping_factor
                 }
                 Target::Path(p) => read_path(net, *p),
+                Target::SeriesStiffness(c) => case.rates[c[0]]
+                    .series_stiffness
+                    .or(net.connectors[c[0]].damping.series_stiffness)
+                    .unwrap_or(v.upper),
             })
             .collect()
     }
@@ -137,6 +143,11 @@ impl<'a> DesignSpace<'a> {
                 Target::Damping(cs) => {
                     for &c in cs {
                         case.rates[c] = crate::model::RateSchedule::constant(value);
+                    }
+                }
+                Target::SeriesStiffness(cs) => {
+                    for &c in cs {
+                        case.rates[c].series_stiffness = Some(value);
                     }
                 }
                 Target::AddedDamping(cs) => {

@@ -45,6 +45,8 @@ pub enum Target {
     },
     /// Any model parameter.
     Path(ParameterPath),
+    /// k_b of the end bushes of the dampers on these connectors (A.5), the same on each.
+    SeriesStiffness(Vec<usize>),
 }
 
 /// One design variable.
@@ -144,6 +146,9 @@ pub struct Measure {
     pub weighting: Weighting,
     /// The road of a weighted r.m.s.
     pub road: Option<RoadInput>,
+    /// The load case the response is to (index into the baseline's `load_cases`; 0 is the
+    /// study's `[excitation]`).
+    pub load_case: usize,
 }
 
 /// The objective: a measure under one damping case.
@@ -169,6 +174,9 @@ pub enum ConstraintKind {
         band_hz: (f64, f64),
         /// Upper limit.
         limit: f64,
+        /// The load case the response is to (0: `[excitation]`); the value is scaled by
+        /// that load case's amplitude.
+        load_case: usize,
     },
     /// min ≤ η(estimate) ≤ max.
     DampingFactor {

@@ -17,11 +17,11 @@
 //! [`super::design`]; the gradients feed [`super::sqp`] and the sensitivity table of
 //! `commands::mounts`.
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{Complex, DMatrix};
 
 use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::SingularAt;
-use crate::model::{CaseDamping, Model};
+use crate::model::{CaseDamping, DampingCase, Model, Network, Quantity};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator};
 
@@ -38,19 +38,27 @@ pub struct Gradients {
     pub constraints: Vec<Vec<Vec<f64>>>,
 }
 
-/// Matrix derivatives with respect to one unit-cube variable.
+/// Matrix derivatives with respect to one unit-cube variable, and the designs a step either
+/// side (for the terms that are not affine in the matrices: dampers on end bushes and the
+/// rows of force outputs).
 struct MatrixDerivative {
     mass: DMatrix<f64>,
     stiffness: DMatrix<f64>,
     hysteretic: DMatrix<f64>,
-    plus: CaseDamping,
-    minus: CaseDamping,
+    plus: (Model, Network, DampingCase, CaseDamping),
+    minus: (Model, Network, DampingCase, CaseDamping),
     step: f64,
 }
 
 fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
     let space = &ev.space;
     let u = space.to_unit(x);
+    let side = |u: &[f64]| {
+        let (n, c) = space.apply(&space.to_physical(u));
+        let m = Model::assemble(&n);
+        let d = m.case_damping(&c);
+        (m, n, c, d)
+    };
     (0..x.len())
         .map(|j| {
             let h = 1e-6;
@@ -59,65 +67,95 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
             up[j] = (u[j] + h).min(1.0);
             um[j] = (u[j] - h).max(0.0);
             let step = up[j] - um[j];
-            let (np, cp) = space.apply(&space.to_physical(&up));
-            let (nm, cm) = space.apply(&space.to_physical(&um));
-            let mp = Model::assemble(&np);
-            let mm = Model::assemble(&nm);
+            let (plus, minus) = (side(&up), side(&um));
             MatrixDerivative {
-                mass: (&mp.mass - &mm.mass) / step,
-                stiffness: (&mp.stiffness - &mm.stiffness) / step,
-                hysteretic: (&mp.hysteretic - &mm.hysteretic) / step,
-                plus: mp.case_damping(&cp),
-                minus: mm.case_damping(&cm),
+                mass: (&plus.0.mass - &minus.0.mass) / step,
+                stiffness: (&plus.0.stiffness - &minus.0.stiffness) / step,
+                hysteretic: (&plus.0.hysteretic - &minus.0.hysteretic) / step,
+                plus,
+                minus,
                 step,
             }
         })
         .collect()
 }
 
-fn dynamic_stiffness(model: &Model, c: &DMatrix<f64>, f: f64) -> DMatrix<C64> {
-    let w = 2.0 * std::f64::consts::PI * f;
-    DMatrix::from_fn(model.size(), model.size(), |i, j| {
-        C64::new(
-            model.stiffness[(i, j)] - w * w * model.mass[(i, j)],
-            w * c[(i, j)] + model.hysteretic[(i, j)],
-        )
-    })
+/// The series dampers' part of Z at `f`: Σ k*_j(ω) b_j b_jᵀ.
+fn series_part(model: &Model, damping: &CaseDamping, f: f64) -> DMatrix<C64> {
+    let n = model.size();
+    let mut z = DMatrix::zeros(n, n);
+    for d in damping.series_dampers() {
+        let b = model.incidence[d.connector].map(|v| C64::new(v, 0.0));
+        z += (&b * b.transpose()) * d.rate.complex_stiffness(f);
+    }
+    z
 }
 
-/// H and dH/du_j of probe `probe` at frequency `f` (per unit force).
+/// dZ/du_j at `f`: the affine parts from the matrix differences, the series dampers from the
+/// designs either side.
+fn dynamic_stiffness_derivative(dj: &MatrixDerivative, f: f64) -> DMatrix<C64> {
+    let w = 2.0 * std::f64::consts::PI * f;
+    let dc = (dj.plus.3.at(f) - dj.minus.3.at(f)) / dj.step;
+    let n = dj.mass.nrows();
+    let mut dz = DMatrix::from_fn(n, n, |i, k| {
+        C64::new(
+            dj.stiffness[(i, k)] - w * w * dj.mass[(i, k)],
+            w * dc[(i, k)] + dj.hysteretic[(i, k)],
+        )
+    });
+    let (sp, sm) = (dj.plus.3.series_dampers(), dj.minus.3.series_dampers());
+    if !sp.is_empty() || !sm.is_empty() {
+        dz += (series_part(&dj.plus.0, &dj.plus.3, f) - series_part(&dj.minus.0, &dj.minus.3, f))
+            / C64::from(dj.step);
+    }
+    dz
+}
+
+/// H and dH/du_j of probe `probe` at frequency `f` (per unit of its load case). The adjoint:
+/// with H = s·cᵀx, Z x = F, Z y = c (Z symmetric), dH = −s·yᵀ(dZ)x for a motion (s = (iω)^p);
+/// for a force output H = rᵀx with r = Σ k*_j b_j, Z y = r, dH = (dr)ᵀx − yᵀ(dZ)x (dr ≠ 0
+/// when the design changes those connectors). Z includes the dampers on end bushes.
 fn response_gradient(
+    ev: &Evaluator,
     a: &Assembled,
     d: &[MatrixDerivative],
     probe: usize,
     f: f64,
 ) -> Result<(C64, Vec<C64>), SingularAt> {
     let damping = a.model.case_damping(&a.case);
-    let z = dynamic_stiffness(&a.model, damping.at(f), f);
+    let z = a.model.dynamic_stiffness(&damping, f);
     let lu = z.lu();
-    let load = a.model.unit_load_vector(&a.network, a.load_at);
-    let cvec = a.model.probe_vector(&a.network, a.probes[probe].target);
-    let to_c = |v: &DVector<f64>| v.map(|x| C64::new(x, 0.0));
-    let x = lu
-        .solve(&to_c(&load))
-        .ok_or(SingularAt { frequency_hz: f })?;
-    let y = lu
-        .solve(&to_c(&cvec))
-        .ok_or(SingularAt { frequency_hz: f })?;
-    let w = 2.0 * std::f64::consts::PI * f;
-    let s = C64::new(0.0, w).powu(u32::from(a.probes[probe].quantity.order()));
-    let h = s * (to_c(&cvec).transpose() * &x)[(0, 0)];
+    let shape = a.load_shape(&ev.space.baseline, probe);
+    let amplitude = shape.amplitude(f);
+    let load = shape.vector.map(|v| C64::new(v * amplitude, 0.0));
+    let p = &a.probes[probe];
+    let x = lu.solve(&load).ok_or(SingularAt { frequency_hz: f })?;
+    let force = p.quantity == Quantity::Force;
+    let (row, s) = if force {
+        let r = a.model.response_row(&a.network, &a.case.rates, p, f);
+        (r, C64::new(1.0, 0.0))
+    } else {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let c = a.model.probe_vector(&a.network, p.target);
+        (
+            c.map(|v| C64::new(v, 0.0)),
+            C64::new(0.0, w).powu(u32::from(p.quantity.order())),
+        )
+    };
+    let y = lu.solve(&row).ok_or(SingularAt { frequency_hz: f })?;
+    let h = s * (row.transpose() * &x)[(0, 0)];
     let grads = d
         .iter()
         .map(|dj| {
-            let dc = (dj.plus.at(f) - dj.minus.at(f)) / dj.step;
-            let dz = DMatrix::from_fn(a.model.size(), a.model.size(), |i, k| {
-                C64::new(
-                    dj.stiffness[(i, k)] - w * w * dj.mass[(i, k)],
-                    w * dc[(i, k)] + dj.hysteretic[(i, k)],
-                )
-            });
-            -s * (y.transpose() * dz * &x)[(0, 0)]
+            let dz = dynamic_stiffness_derivative(dj, f);
+            let adjoint = -s * (y.transpose() * dz * &x)[(0, 0)];
+            if !force {
+                return adjoint;
+            }
+            let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
+            let dr = (mp.response_row(np, &cp.rates, p, f) - mm.response_row(nm, &cm.rates, p, f))
+                / C64::from(dj.step);
+            (dr.transpose() * &x)[(0, 0)] + adjoint
         })
         .collect();
     Ok((h, grads))
@@ -133,7 +171,7 @@ pub fn magnitude_gradient(
 ) -> Result<(f64, Vec<f64>), SingularAt> {
     let a = ev.assemble(x);
     let d = derivatives(ev, x);
-    let (h, dh) = response_gradient(&a, &d, probe, f)?;
+    let (h, dh) = response_gradient(ev, &a, &d, probe, f)?;
     let mag = h.norm();
     Ok((mag, dh.iter().map(|g| (h.conj() * g).re / mag).collect()))
 }
@@ -209,7 +247,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let d = derivatives(ev, x);
     let n = x.len();
     let problem = ev.space.problem;
-    let force = ev.space.baseline.load.amplitude.abs();
+    let load_cases = ev.space.baseline.load_cases;
     // d(scaled |H|)/du at each point of a measure, including a static normalisation.
     let point_grads = |probe: usize,
                        points: &[(f64, f64)],
@@ -217,7 +255,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                        normalise: bool|
      -> Result<Vec<Vec<f64>>, SingularAt> {
         let (h0, dh0) = if normalise {
-            let (h, g) = response_gradient(&a, &d, probe, 0.0)?;
+            let (h, g) = response_gradient(ev, &a, &d, probe, 0.0)?;
             (
                 h.norm(),
                 g.iter()
@@ -230,7 +268,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
         points
             .iter()
             .map(|&(f, _)| {
-                let (h, g) = response_gradient(&a, &d, probe, f)?;
+                let (h, g) = response_gradient(ev, &a, &d, probe, f)?;
                 let m = h.norm();
                 Ok((0..n)
                     .map(|j| {
@@ -255,7 +293,13 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
     let mut probe = 1;
     for (c, cv) in problem.constraints.iter().zip(&eval.constraints) {
         match &c.kind {
-            ConstraintKind::Response { factor, limit, .. } => {
+            ConstraintKind::Response {
+                factor,
+                limit,
+                load_case,
+                ..
+            } => {
+                let force = load_cases[*load_case].force.abs();
                 let pts = &cv
                     .response
                     .as_ref()

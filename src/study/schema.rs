@@ -30,6 +30,9 @@ pub struct StudyFile {
     #[serde(default)]
     pub cases: Vec<CaseSpec>,
     pub excitation: ExcitationSpec,
+    /// Further excitations beside `[excitation]` (engine orders, moments …).
+    #[serde(default)]
+    pub load_cases: Vec<LoadCaseSpec>,
     #[serde(default)]
     pub outputs: Vec<OutputSpec>,
     pub frequency: Option<FrequencySpec>,
@@ -148,19 +151,43 @@ pub struct ExcitationSpec {
     pub x: Option<Spanned<f64>>,
 }
 
+/// One `[[load_cases]]` entry: a force (or pitch moment) `force · (f / reference_hz)^exponent`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadCaseSpec {
+    pub name: Spanned<String>,
+    #[serde(default)]
+    pub description: String,
+    pub body: Spanned<String>,
+    pub x: Option<Spanned<f64>>,
+    /// `"z"` (default, a force) or `"pitch"` (a moment).
+    pub dof: Option<Spanned<String>>,
+    pub force: Spanned<f64>,
+    pub reference_hz: Option<Spanned<f64>>,
+    pub exponent: Option<Spanned<f64>>,
+    /// Engine order (2 for a four-cylinder's secondary force) with `rpm`.
+    pub order: Option<Spanned<f64>>,
+    /// Idle and maximum engine speed, rev/min.
+    pub rpm: Option<Spanned<Vec<f64>>>,
+}
+
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum QuantitySpec {
     Displacement,
     Velocity,
     Acceleration,
+    Force,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {
     pub name: Spanned<String>,
-    pub body: Spanned<String>,
+    /// The body a motion output looks at (not for `quantity = "force"`).
+    pub body: Option<Spanned<String>>,
+    /// The connectors whose forces a `quantity = "force"` output sums.
+    pub connectors: Option<Spanned<Vec<Spanned<String>>>>,
     pub dof: Option<Spanned<String>>,
     pub x: Option<Spanned<f64>>,
     pub relative_to: Option<Spanned<String>>,
@@ -278,14 +305,17 @@ pub struct RateSpec {
     pub rate: Parallel,
     pub below_hz: Option<f64>,
     pub rate_below: Option<f64>,
+    /// k_b of the rubber end bushes the damper acts through (a Maxwell element, A.5).
+    pub series_stiffness: Option<f64>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct SwitchedRate {
+struct RateTable {
     rate: Parallel,
-    below_hz: f64,
-    rate_below: f64,
+    below_hz: Option<f64>,
+    rate_below: Option<f64>,
+    series_stiffness: Option<f64>,
 }
 
 struct RateVisitor;
@@ -296,7 +326,7 @@ impl<'de> Visitor<'de> for RateVisitor {
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str(
             "a damping rate: a number, an array of numbers in parallel, \
-             or a table { rate, below_hz, rate_below }",
+             or a table { rate, below_hz, rate_below, series_stiffness }",
         )
     }
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<RateSpec, E> {
@@ -312,11 +342,12 @@ impl<'de> Visitor<'de> for RateVisitor {
         Ok(RateSpec::plain(ParallelVisitor.visit_seq(seq)?))
     }
     fn visit_map<A: MapAccess<'de>>(self, map: A) -> Result<RateSpec, A::Error> {
-        let s = SwitchedRate::deserialize(de::value::MapAccessDeserializer::new(map))?;
+        let s = RateTable::deserialize(de::value::MapAccessDeserializer::new(map))?;
         Ok(RateSpec {
             rate: s.rate,
-            below_hz: Some(s.below_hz),
-            rate_below: Some(s.rate_below),
+            below_hz: s.below_hz,
+            rate_below: s.rate_below,
+            series_stiffness: s.series_stiffness,
         })
     }
 }
@@ -327,6 +358,7 @@ impl RateSpec {
             rate,
             below_hz: None,
             rate_below: None,
+            series_stiffness: None,
         }
     }
 }

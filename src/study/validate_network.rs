@@ -178,16 +178,47 @@ impl Validator<'_> {
                         format!("expected a positive finite frequency, found {f}"),
                     );
                 }
-                let r =
-                    self.non_negative(r, at, &format!("{key}.rate_below"), &self.damping_unit())?;
+                let r = self.non_negative(
+                    r,
+                    at.clone(),
+                    &format!("{key}.rate_below"),
+                    &self.damping_unit(),
+                )?;
                 Some(LowFrequencyRate {
                     frequency_hz: f,
                     rate: r,
                 })
             }
-            _ => None,
+            (None, None) => None,
+            (Some(_), None) | (None, Some(_)) => {
+                return self.err(
+                    at,
+                    key,
+                    "expected below_hz and rate_below together (the rate below a switching \
+                     frequency), found only one"
+                        .to_string(),
+                );
+            }
         };
-        Ok(RateSchedule { rate, below })
+        let series_stiffness = match spec.series_stiffness {
+            Some(kb) if !kb.is_finite() || kb <= 0.0 => {
+                return self.err(
+                    at,
+                    &format!("{key}.series_stiffness"),
+                    format!(
+                        "expected a positive finite stiffness of the damper's end bushes ({}), \
+                         found {kb}",
+                        self.file.study.units.stiffness()
+                    ),
+                );
+            }
+            other => other,
+        };
+        Ok(RateSchedule {
+            rate,
+            below,
+            series_stiffness,
+        })
     }
 
     /// A connector's stiffness: `stiffness`, or `natural_frequency_hz` on the mass at `from`
@@ -199,7 +230,14 @@ impl Validator<'_> {
         a: Attachment,
         key: &str,
     ) -> Result<f64> {
+        let strut = c
+            .damping
+            .as_ref()
+            .is_some_and(|d| d.get_ref().series_stiffness.is_some());
         let stiffness = match (&c.stiffness, &c.natural_frequency_hz) {
+            // A damper strut on end bushes (A.5) carries no spring of its own: its static
+            // stiffness is zero, its bushes and damper set its dynamic one.
+            (Some(k), None) if strut && k.get_ref().parts == [0.0] => 0.0,
             (Some(k), None) => self.parallel(
                 k,
                 &format!("{key}.stiffness"),
@@ -377,13 +415,36 @@ impl Validator<'_> {
             let name = self.identifier(&o.name, &format!("outputs[{i}].name"))?;
             self.unique(&mut seen, &o.name, &format!("outputs[{i}].name"))?;
             let key = format!("outputs.{name}");
-            let body = self.body_ref(net, &o.body, &format!("{key}.body"))?;
+            let quantity = match o.quantity.unwrap_or(schema::QuantitySpec::Acceleration) {
+                schema::QuantitySpec::Displacement => Quantity::Displacement,
+                schema::QuantitySpec::Velocity => Quantity::Velocity,
+                schema::QuantitySpec::Acceleration => Quantity::Acceleration,
+                schema::QuantitySpec::Force => {
+                    out.push(self.force_output(net, o, name, &key)?);
+                    continue;
+                }
+            };
+            if let Some(c) = &o.connectors {
+                return self.err(
+                    span(c),
+                    &format!("{key}.connectors"),
+                    "`connectors` belongs to a force output: add `quantity = \"force\"`",
+                );
+            }
+            let Some(o_body) = &o.body else {
+                return self.err(
+                    span(&o.name),
+                    &format!("{key}.body"),
+                    "a motion output needs `body` (or `quantity = \"force\"` with `connectors`)",
+                );
+            };
+            let body = self.body_ref(net, o_body, &format!("{key}.body"))?;
             let dof = o.dof.as_ref().map(|d| d.get_ref().as_str()).unwrap_or("z");
             let target = match dof {
                 "z" => {
                     let a = self.attachment(
                         net,
-                        &o.body,
+                        o_body,
                         o.x.as_ref(),
                         &format!("{key}.body"),
                         &format!("{key}.x"),
@@ -434,11 +495,6 @@ impl Validator<'_> {
                         format!("unknown DOF `{other}`: expected \"z\" or \"pitch\""),
                     );
                 }
-            };
-            let quantity = match o.quantity.unwrap_or(schema::QuantitySpec::Acceleration) {
-                schema::QuantitySpec::Displacement => Quantity::Displacement,
-                schema::QuantitySpec::Velocity => Quantity::Velocity,
-                schema::QuantitySpec::Acceleration => Quantity::Acceleration,
             };
             out.push(Probe {
                 name,

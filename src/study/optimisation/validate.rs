@@ -61,6 +61,40 @@ impl Context<'_> {
                     connectors,
                 }
             }
+            TargetSpec::SeriesStiffness => {
+                let cs =
+                    self.connectors(&v.connectors, at.clone(), &format!("{key}.connectors"))?;
+                if *v.lower.get_ref() <= 0.0 {
+                    return self.err(
+                        span(&v.lower),
+                        &format!("{key}.lower"),
+                        format!(
+                            "expected an end-bush stiffness > 0 ({}), found {}",
+                            self.units.stiffness(),
+                            v.lower.get_ref()
+                        ),
+                    );
+                }
+                if v.as_built.is_none() {
+                    if let Some(&c) = cs.iter().find(|&&c| {
+                        self.network.connectors[c]
+                            .damping
+                            .series_stiffness
+                            .is_none()
+                    }) {
+                        return self.err(
+                            at,
+                            &format!("{key}.as_built"),
+                            format!(
+                                "connector `{}` has no end bushes as built: give its damping as \
+                                 {{ rate, series_stiffness }} or this variable an `as_built`",
+                                self.network.connectors[c].name
+                            ),
+                        );
+                    }
+                }
+                Target::SeriesStiffness(cs)
+            }
             TargetSpec::Path => {
                 let Some(p) = &v.path else {
                     return self.err(at, key, "target \"path\" needs `path`");
@@ -207,6 +241,7 @@ impl Context<'_> {
             self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
         let band_hz = self.constraint_band(c, key)?;
         let limit = self.positive_limit(c, key)?;
+        let load_case = self.load_case(c.load_case.as_ref(), &format!("{key}.load_case"))?;
         let force = *c.kind.get_ref() == ConstraintKindSpec::TyreLoad;
         Ok(connectors
             .iter()
@@ -227,6 +262,7 @@ impl Context<'_> {
                         factor: if force { conn.stiffness } else { 1.0 },
                         band_hz,
                         limit,
+                        load_case,
                     },
                 }
             })
@@ -245,13 +281,20 @@ impl Context<'_> {
                     return self.err(span(&c.kind), &key, "missing field `output`");
                 };
                 let output = self.output(o, &format!("{key}.output"))?;
+                let load_case =
+                    self.load_case(c.load_case.as_ref(), &format!("{key}.load_case"))?;
+                let band_hz = match (&c.band_hz, self.load_cases[load_case].band_hz) {
+                    (None, Some(band)) => band,
+                    _ => self.constraint_band(c, &key)?,
+                };
                 Ok(vec![Constraint {
                     name,
                     kind: ConstraintKind::Response {
                         probe: self.outputs[output].clone(),
                         factor: 1.0,
-                        band_hz: self.constraint_band(c, &key)?,
+                        band_hz,
                         limit: self.positive_limit(c, &key)?,
+                        load_case,
                     },
                 }])
             }
