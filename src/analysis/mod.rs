@@ -16,6 +16,7 @@ pub mod integrate;
 pub mod linearise;
 pub mod modes;
 pub mod peaks;
+pub mod powertrain;
 pub mod road;
 pub mod shake;
 pub mod spectra;

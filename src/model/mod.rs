@@ -13,6 +13,7 @@ pub mod flexible;
 pub mod network;
 pub mod nonlinear;
 pub mod probe;
+pub mod spatial;
 
 pub use assembly::{CaseDamping, Dof, DofKind, Model};
 pub use check::{check_restrained, SingularModel};
