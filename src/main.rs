@@ -16,6 +16,7 @@ use shake::analysis::spectra::Method;
 use shake::commands::linearise::Method as LineariseMethod;
 use shake::commands::{self, IdentifyOptions, JobError, ResponseColumn, SimulateOptions};
 use shake::report::{write_artifacts, Artifacts};
+use shake::study::powertrain::PowertrainStudy;
 use shake::study::{FrequencyGrid, Study};
 use shake::units::UnitSystem;
 
@@ -127,6 +128,10 @@ enum Command {
     /// Minimax optimisation of mounts and dampers → optimum.csv, carpet.csv/svg,
     /// pareto.csv/svg, history.csv, reproduction.csv, report.md.
     Mounts(Common),
+    /// Six-DOF powertrain on its mounts (a powertrain study): modes with KED, torque-roll and
+    /// elastic axes, static loads, forced response over rpm → ked.csv, ked_tra.csv, tra.csv,
+    /// statics.csv, placement.csv, response.csv, report.md, SVGs.
+    Powertrain(Common),
     /// Transfer mobility of every output for every case → frf.csv, peaks.csv, frf_<output>.svg.
     Frf {
         #[command(flatten)]
@@ -373,6 +378,22 @@ fn run(common: &Common, job: impl FnOnce(&Study) -> Result<Artifacts, JobError>)
     finish(&dir, job(&study))
 }
 
+/// `powertrain`: its study is a powertrain file, not a pitch-plane one.
+fn powertrain(common: &Common) -> ExitCode {
+    let study = match PowertrainStudy::load(&common.study) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let dir = common
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join(study.stem()));
+    finish(&dir, commands::powertrain(&study))
+}
+
 /// Run a job on a data file (no study): output folder `--out` or `reports/<file stem>/`.
 fn run_on_file(
     input: &Path,
@@ -429,6 +450,7 @@ fn main() -> ExitCode {
         Command::Modes(c) => run(c, commands::modes),
         Command::Summary(c) => run(c, commands::summary),
         Command::Mounts(c) => run(c, commands::mounts),
+        Command::Powertrain(c) => powertrain(c),
         Command::Frf { common, grid } => run(common, |s| commands::frf(s, grid.as_ref())),
         Command::Simulate {
             common,

@@ -15,6 +15,7 @@ mod identify;
 pub mod linearise;
 mod modes;
 mod mounts;
+pub mod powertrain;
 mod reproduction;
 mod shake_summary;
 mod simulate;
@@ -25,6 +26,7 @@ pub use frf::frf;
 pub use identify::{identify, IdentifyOptions, ResponseColumn};
 pub use modes::modes;
 pub use mounts::mounts;
+pub use powertrain::powertrain;
 pub use simulate::{quantity_unit, simulate, SimulateOptions};
 pub use summary::{quantities, summary};
 

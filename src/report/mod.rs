@@ -7,6 +7,7 @@
 
 pub mod carpet;
 pub mod markdown;
+pub mod sketch;
 pub mod svg;
 pub mod table;
 

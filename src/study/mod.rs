@@ -73,6 +73,7 @@ mod error;
 pub mod grid;
 pub mod optimisation;
 mod schema;
+pub mod powertrain;
 mod schema_shake;
 mod shake_sections;
 mod simulation;
