@@ -34,17 +34,32 @@ fn mount(name: &str, p: [f64; 3], rates: [f64; 3], orientation: Orientation) -> 
 }
 
 fn body(inertia: Inertia) -> RigidBody {
-    RigidBody { name: "engine".into(), mass: 150.0, inertia, centre_of_gravity: Vector3::zeros() }
+    RigidBody {
+        name: "engine".into(),
+        mass: 150.0,
+        inertia,
+        centre_of_gravity: Vector3::zeros(),
+    }
 }
 
-const DIAGONAL: Inertia = Inertia { xx: 6.0, yy: 14.0, zz: 12.0, xy: 0.0, xz: 0.0, yz: 0.0 };
+const DIAGONAL: Inertia = Inertia {
+    xx: 6.0,
+    yy: 14.0,
+    zz: 12.0,
+    xy: 0.0,
+    xz: 0.0,
+    yz: 0.0,
+};
 
 /// Four identical mounts at (±a, ±b, −h), compression axes tilted α towards the centre line
 /// in the y–z plane, compression rate r·k_s, shear k_s (SI).
 fn four_mounts(h: f64, alpha: f64, r: f64) -> SpatialSystem {
     let (a, b, ks) = (0.3, 0.25, 1.0e5);
     let mut mounts = Vec::new();
-    for (i, (sx, sy)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)].iter().enumerate() {
+    for (i, (sx, sy)) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .enumerate()
+    {
         mounts.push(mount(
             &format!("m{i}"),
             [sx * a, sy * b, -h],
@@ -52,7 +67,10 @@ fn four_mounts(h: f64, alpha: f64, r: f64) -> SpatialSystem {
             Orientation::from_euler(sy * alpha, 0.0, 0.0),
         ));
     }
-    SpatialSystem { bodies: vec![body(DIAGONAL)], mounts }
+    SpatialSystem {
+        bodies: vec![body(DIAGONAL)],
+        mounts,
+    }
 }
 
 /// Focalisation: lateral and roll decouple when h/b = (r − 1) tan α / (1 + r tan² α).
@@ -85,12 +103,22 @@ fn a_symmetric_four_mount_layout_decouples_lateral_and_roll_at_the_focal_height(
     let h = focal_height(alpha, r);
     assert!(h > 0.05 && h < 0.3, "h = {h}");
     let modes = powertrain_modes(&four_mounts(h, alpha, r).assemble()).unwrap();
-    assert!(most(&modes, Direction::Y) > 1.0 - 1e-12, "lateral: {modes:?}");
-    assert!(most(&modes, Direction::Roll) > 1.0 - 1e-12, "roll: {modes:?}");
+    assert!(
+        most(&modes, Direction::Y) > 1.0 - 1e-12,
+        "lateral: {modes:?}"
+    );
+    assert!(
+        most(&modes, Direction::Roll) > 1.0 - 1e-12,
+        "roll: {modes:?}"
+    );
     // The closed-form frequencies of the decoupled pair.
     let (s, c) = alpha.sin_cos();
     let (ks, kc) = (1.0e5, r * 1.0e5);
-    let (kyy, kzz, kyz) = (kc * s * s + ks * c * c, kc * c * c + ks * s * s, (ks - kc) * s * c);
+    let (kyy, kzz, kyz) = (
+        kc * s * s + ks * c * c,
+        kc * c * c + ks * s * s,
+        (ks - kc) * s * c,
+    );
     let (b, m) = (0.25, 150.0);
     let lateral = (4.0 * kyy / m).sqrt() / (2.0 * std::f64::consts::PI);
     // roll stiffness Σ (h² k_yy + 2 h y k_yz(y) + y² k_zz): k_yz changes sign with y, y k_yz does not.
@@ -98,11 +126,17 @@ fn a_symmetric_four_mount_layout_decouples_lateral_and_roll_at_the_focal_height(
         / (2.0 * std::f64::consts::PI);
     for (want, d) in [(lateral, Direction::Y), (roll, Direction::Roll)] {
         let got = modes.iter().find(|m| m.dominant == d).unwrap().frequency_hz;
-        assert!(((got - want) / want).abs() < 1e-10, "{d:?}: {got} Hz, closed form {want} Hz");
+        assert!(
+            ((got - want) / want).abs() < 1e-10,
+            "{d:?}: {got} Hz, closed form {want} Hz"
+        );
     }
     // Away from the focal height the two couple.
     let off = powertrain_modes(&four_mounts(1.3 * h, alpha, r).assemble()).unwrap();
-    assert!(most(&off, Direction::Y) < 0.999 && most(&off, Direction::Roll) < 0.999, "{off:?}");
+    assert!(
+        most(&off, Direction::Y) < 0.999 && most(&off, Direction::Roll) < 0.999,
+        "{off:?}"
+    );
 }
 
 fn rotation() -> Matrix3<f64> {
@@ -114,14 +148,22 @@ fn turning_the_whole_model_turns_the_modes_and_keeps_the_frequencies() {
     let s = shipped();
     let r = rotation();
     let (model, turned) = (s.system.assemble(), s.system.rotated(&r).assemble());
-    let (a, b) = (powertrain_modes(&model).unwrap(), powertrain_modes(&turned).unwrap());
+    let (a, b) = (
+        powertrain_modes(&model).unwrap(),
+        powertrain_modes(&turned).unwrap(),
+    );
     let mut g = DMatrix::zeros(6, 6);
     let rd = DMatrix::from_column_slice(3, 3, r.as_slice());
     g.view_mut((0, 0), (3, 3)).copy_from(&rd);
     g.view_mut((3, 3), (3, 3)).copy_from(&rd);
     for (p, q) in a.iter().zip(&b) {
         let rel = ((p.frequency_hz - q.frequency_hz) / p.frequency_hz).abs();
-        assert!(rel < 1e-10, "{} Hz became {} Hz", p.frequency_hz, q.frequency_hz);
+        assert!(
+            rel < 1e-10,
+            "{} Hz became {} Hz",
+            p.frequency_hz,
+            q.frequency_hz
+        );
         // The turned shape is G φ up to sign: mass-weighted overlap ±1.
         let overlap = (&q.shape.transpose() * &turned.mass * &g * &p.shape)[(0, 0)];
         assert!((overlap.abs() - 1.0).abs() < 1e-8, "overlap {overlap}");
@@ -141,7 +183,11 @@ fn the_torque_roll_axis_is_along_the_inverse_inertia_times_the_crank_axis() {
     // TRA leans atan(I_xz / I_zz) from x, nose up for I_xz > 0.
     let i = s.system.bodies[0].inertia;
     let want = (i.xz / i.zz).atan().to_degrees();
-    assert!((tra.angle_to_crankshaft_deg - want).abs() < 1e-10, "{} vs {want}", tra.angle_to_crankshaft_deg);
+    assert!(
+        (tra.angle_to_crankshaft_deg - want).abs() < 1e-10,
+        "{} vs {want}",
+        tra.angle_to_crankshaft_deg
+    );
     assert!(tra.direction.z > 0.0);
     // A free body under a torque about the crank turns about the TRA: I·(direction) ∥ t.
     let t = i.tensor() * tra.direction;
@@ -153,18 +199,35 @@ fn the_torque_roll_axis_is_along_the_inverse_inertia_times_the_crank_axis() {
 /// (the layout optimiser of issue 13 item 5 is not built).
 #[test]
 fn a_roll_elastic_axis_on_the_tra_gives_a_roll_mode_about_the_tra() {
-    let inertia = Inertia { xz: 2.0, ..DIAGONAL };
-    let free = SpatialSystem { bodies: vec![body(inertia)], mounts: Vec::new() };
+    let inertia = Inertia {
+        xz: 2.0,
+        ..DIAGONAL
+    };
+    let free = SpatialSystem {
+        bodies: vec![body(inertia)],
+        mounts: Vec::new(),
+    };
     let tra = torque_roll_axis(&free, &Vector3::x()).unwrap();
     assert!(tra.angle_to_crankshaft_deg > 5.0);
     let along = frame_along(&tra.direction);
     let ks = 2.0e5;
     let mut mounts = Vec::new();
-    for (i, (x, y)) in [(0.3, 0.25), (0.3, -0.25), (-0.3, 0.25), (-0.3, -0.25)].iter().enumerate() {
+    for (i, (x, y)) in [(0.3, 0.25), (0.3, -0.25), (-0.3, 0.25), (-0.3, -0.25)]
+        .iter()
+        .enumerate()
+    {
         let p = along * Vector3::new(*x, *y, 0.0);
-        mounts.push(mount(&format!("m{i}"), [p.x, p.y, p.z], [ks, ks, 4.0 * ks], Orientation(along)));
+        mounts.push(mount(
+            &format!("m{i}"),
+            [p.x, p.y, p.z],
+            [ks, ks, 4.0 * ks],
+            Orientation(along),
+        ));
     }
-    let system = SpatialSystem { bodies: vec![body(inertia)], mounts };
+    let system = SpatialSystem {
+        bodies: vec![body(inertia)],
+        mounts,
+    };
     let model = system.assemble();
     let elastic = elastic_axes(&system, &model).unwrap();
     let nearest = elastic

@@ -62,7 +62,14 @@ fn spatial(mass: f64, pitch_inertia: f64, mounts: &[(f64, f64)]) -> SpatialSyste
     let body = RigidBody {
         name: "engine".into(),
         mass,
-        inertia: Inertia { xx: 25.0, yy: pitch_inertia, zz: 130.0, xy: 0.0, xz: 0.0, yz: 0.0 },
+        inertia: Inertia {
+            xx: 25.0,
+            yy: pitch_inertia,
+            zz: 130.0,
+            xy: 0.0,
+            xz: 0.0,
+            yz: 0.0,
+        },
         centre_of_gravity: Vector3::zeros(),
     };
     let mut out = Vec::new();
@@ -80,7 +87,10 @@ fn spatial(mass: f64, pitch_inertia: f64, mounts: &[(f64, f64)]) -> SpatialSyste
             });
         }
     }
-    SpatialSystem { bodies: vec![body], mounts: out }
+    SpatialSystem {
+        bodies: vec![body],
+        mounts: out,
+    }
 }
 
 fn pitch_plane_hz() -> (Vec<f64>, SpatialSystem) {
@@ -88,7 +98,10 @@ fn pitch_plane_hz() -> (Vec<f64>, SpatialSystem) {
     let modes = undamped_modes(&Model::assemble(&net)).unwrap();
     let hz: Vec<f64> = modes.iter().map(|m| m.frequency_hz).collect();
     // A.2.3 exactly: 7.685 and 9.042 Hz (tests/appendix_a2.rs holds them against the thesis).
-    assert!((hz[0] - 7.685).abs() < 1e-3 && (hz[1] - 9.0425).abs() < 1e-3, "{hz:?}");
+    assert!(
+        (hz[0] - 7.685).abs() < 1e-3 && (hz[1] - 9.0425).abs() < 1e-3,
+        "{hz:?}"
+    );
     (hz, spatial(mass, inertia, &mounts))
 }
 
@@ -99,11 +112,16 @@ fn relative(a: f64, b: f64) -> f64 {
 #[test]
 fn spatial_model_cut_to_z_and_pitch_gives_the_a_2_3_frequencies() {
     let (hz, system) = pitch_plane_hz();
-    let (m, k) = system.assemble().restricted(&[Direction::Z, Direction::Pitch]);
+    let (m, k) = system
+        .assemble()
+        .restricted(&[Direction::Z, Direction::Pitch]);
     let eig = generalised_symmetric_eigen(&k, &m).unwrap();
     for (i, f) in hz.iter().enumerate() {
         let g = eig.values[i].sqrt() / (2.0 * std::f64::consts::PI);
-        assert!(relative(g, *f) < 1e-10, "mode {i}: spatial {g} Hz, pitch plane {f} Hz");
+        assert!(
+            relative(g, *f) < 1e-10,
+            "mode {i}: spatial {g} Hz, pitch plane {f} Hz"
+        );
     }
 }
 
@@ -119,6 +137,9 @@ fn six_dof_model_with_a_decoupled_pitch_plane_gives_the_a_2_3_frequencies() {
         .collect();
     assert_eq!(planar.len(), 2, "{modes:?}");
     for (g, f) in planar.iter().zip(&hz) {
-        assert!(relative(*g, *f) < 1e-10, "spatial {g} Hz, pitch plane {f} Hz");
+        assert!(
+            relative(*g, *f) < 1e-10,
+            "spatial {g} Hz, pitch plane {f} Hz"
+        );
     }
 }

@@ -26,7 +26,9 @@ pub enum Anchor {
 }
 
 fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 fn finite(v: &[f64]) -> bool {
@@ -62,7 +64,11 @@ impl Sketch {
         if !finite(&[a.0, a.1, b.0, b.1, width]) {
             return;
         }
-        let dash = if dash { " stroke-dasharray=\"6,4\"" } else { "" };
+        let dash = if dash {
+            " stroke-dasharray=\"6,4\""
+        } else {
+            ""
+        };
         let _ = writeln!(
             self.body,
             "<line x1=\"{:.2}\" y1=\"{:.2}\" x2=\"{:.2}\" y2=\"{:.2}\" stroke=\"{stroke}\" stroke-width=\"{width:.2}\"{dash}/>",
@@ -119,9 +125,18 @@ impl Sketch {
 
 /// A colour from white (share 0) to deep blue (share 1), clamped.
 pub fn heat_colour(share: f64) -> String {
-    let s = if share.is_finite() { share.clamp(0.0, 1.0) } else { 0.0 };
+    let s = if share.is_finite() {
+        share.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let mix = |hi: f64, lo: f64| (hi + (lo - hi) * s).round() as u8;
-    format!("#{:02x}{:02x}{:02x}", mix(255.0, 8.0), mix(255.0, 48.0), mix(255.0, 107.0))
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(255.0, 8.0),
+        mix(255.0, 48.0),
+        mix(255.0, 107.0)
+    )
 }
 
 #[cfg(test)]

@@ -72,8 +72,8 @@
 mod error;
 pub mod grid;
 pub mod optimisation;
-mod schema;
 pub mod powertrain;
+mod schema;
 mod schema_shake;
 mod shake_sections;
 mod simulation;

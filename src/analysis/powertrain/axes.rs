@@ -31,7 +31,10 @@ pub struct TorqueRollAxis {
 }
 
 /// Torque-roll axis of body 0 for a torque about `crankshaft` (any length).
-pub fn torque_roll_axis(system: &SpatialSystem, crankshaft: &Vector3<f64>) -> Option<TorqueRollAxis> {
+pub fn torque_roll_axis(
+    system: &SpatialSystem,
+    crankshaft: &Vector3<f64>,
+) -> Option<TorqueRollAxis> {
     let body = &system.bodies[0];
     let t = crankshaft.try_normalize(0.0)?;
     let d = body.inertia.tensor().try_inverse()? * t;
@@ -51,7 +54,11 @@ pub fn torque_roll_axis(system: &SpatialSystem, crankshaft: &Vector3<f64>) -> Op
 /// Right-handed frame with first axis `d`, third axis the part of global z normal to `d`
 /// (global x when `d` is nearly vertical).
 pub fn frame_along(d: &Vector3<f64>) -> Matrix3<f64> {
-    let up = if d.z.abs() < 0.9 { Vector3::z() } else { Vector3::x() };
+    let up = if d.z.abs() < 0.9 {
+        Vector3::z()
+    } else {
+        Vector3::x()
+    };
     let e3 = (up - d * d.dot(&up)).normalize();
     let e2 = e3.cross(d);
     Matrix3::from_columns(&[*d, e2, e3])
@@ -130,7 +137,12 @@ pub fn angle_between_deg(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
 }
 
 /// Shortest distance between the lines (p, d) and (q, e).
-pub fn line_distance(p: &Vector3<f64>, d: &Vector3<f64>, q: &Vector3<f64>, e: &Vector3<f64>) -> f64 {
+pub fn line_distance(
+    p: &Vector3<f64>,
+    d: &Vector3<f64>,
+    q: &Vector3<f64>,
+    e: &Vector3<f64>,
+) -> f64 {
     let n = d.cross(e);
     let w = q - p;
     if n.norm() < 1e-12 * d.norm() * e.norm() {

@@ -61,7 +61,9 @@ impl Excitation {
     fn load(&self, system: &SpatialSystem, crank_rad_s: f64) -> DVector<f64> {
         let mut f = DVector::zeros(system.size());
         match self {
-            Excitation::Torque { axis, amplitude, .. } => {
+            Excitation::Torque {
+                axis, amplitude, ..
+            } => {
                 for i in 0..3 {
                     f[3 + i] = amplitude * axis[i];
                 }
@@ -136,13 +138,20 @@ pub fn response_sweep(
         .iter()
         .map(|mt| complex(&system.mount_deflection_map(mt)))
         .collect();
-    let point_maps: Vec<DMatrix<C64>> = points.iter().map(|p| complex(&system.point_on(0, p))).collect();
+    let point_maps: Vec<DMatrix<C64>> = points
+        .iter()
+        .map(|p| complex(&system.point_on(0, p)))
+        .collect();
     let mut out = Vec::with_capacity(rpm.len());
     for &n in rpm {
         let crank = n / 60.0 * 2.0 * std::f64::consts::PI;
         let omega = excitation.order() * crank;
         let z = &k + &h * i - &m * C64::new(omega * omega, 0.0) + &c * C64::new(0.0, omega);
-        let f = complex(&DMatrix::from_column_slice(system.size(), 1, excitation.load(system, crank).as_slice()));
+        let f = complex(&DMatrix::from_column_slice(
+            system.size(),
+            1,
+            excitation.load(system, crank).as_slice(),
+        ));
         let q = z.lu().solve(&f)?;
         let q = DVector::from_column_slice(q.as_slice());
         let mount_forces = system
@@ -151,9 +160,16 @@ pub fn response_sweep(
             .zip(&maps)
             .map(|(mt, t)| {
                 let zg = complex(&DMatrix::from_column_slice(3, 3, mt.stiffness().as_slice()))
-                    + complex(&DMatrix::from_column_slice(3, 3, mt.hysteretic().as_slice())) * i
-                    + complex(&DMatrix::from_column_slice(3, 3, mt.damping_matrix().as_slice()))
-                        * C64::new(0.0, omega);
+                    + complex(&DMatrix::from_column_slice(
+                        3,
+                        3,
+                        mt.hysteretic().as_slice(),
+                    )) * i
+                    + complex(&DMatrix::from_column_slice(
+                        3,
+                        3,
+                        mt.damping_matrix().as_slice(),
+                    )) * C64::new(0.0, omega);
                 three(&(zg * (t * &q)))
             })
             .collect();

@@ -29,10 +29,21 @@ pub enum Unrestrained {
     },
 }
 
+/// Rounding noise shown as 0 rather than −0.000.
+fn tidy(v: &Vector3<f64>) -> Vector3<f64> {
+    v.map(|c| if c.abs() < 5e-5 { 0.0 } else { c })
+}
+
 impl std::fmt::Display for Unrestrained {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Unrestrained::Rotation { direction, axis, point } => write!(
+            Unrestrained::Rotation {
+                direction,
+                axis,
+                point,
+            } => {
+                let (axis, point) = (tidy(axis), tidy(point));
+                write!(
                 f,
                 "{} (rotation about the axis ({:.3}, {:.3}, {:.3}) through ({:.4}, {:.4}, {:.4}))",
                 direction.name(),
@@ -42,15 +53,19 @@ impl std::fmt::Display for Unrestrained {
                 point.x,
                 point.y,
                 point.z
-            ),
-            Unrestrained::Translation { direction, along } => write!(
-                f,
-                "{} (translation along ({:.3}, {:.3}, {:.3}))",
-                direction.name(),
-                along.x,
-                along.y,
-                along.z
-            ),
+            )
+            }
+            Unrestrained::Translation { direction, along } => {
+                let along = tidy(along);
+                write!(
+                    f,
+                    "{} (translation along ({:.3}, {:.3}, {:.3}))",
+                    direction.name(),
+                    along.x,
+                    along.y,
+                    along.z
+                )
+            }
         }
     }
 }
@@ -72,7 +87,11 @@ pub fn check_restrained(system: &SpatialSystem, model: &SpatialModel) -> Result<
         .map(|m| (m.position - cg).norm())
         .fold(0.0, f64::max)
         .max(f64::MIN_POSITIVE);
-    let length = if length > 0.0 && length.is_finite() { length } else { 1.0 };
+    let length = if length > 0.0 && length.is_finite() {
+        length
+    } else {
+        1.0
+    };
     // Stiffness of each eigenvector measured as a force or moment per unit motion at the
     // length scale, so translations and rotations compare.
     let scaled: Vec<f64> = (0..eig.eigenvalues.len())

@@ -14,7 +14,11 @@ use super::run::PowertrainRun;
 use super::JobError;
 
 /// Every SVG of the run.
-pub(super) fn figures(study: &PowertrainStudy, run: &PowertrainRun, out: &mut Artifacts) -> Result<(), JobError> {
+pub(super) fn figures(
+    study: &PowertrainStudy,
+    run: &PowertrainRun,
+    out: &mut Artifacts,
+) -> Result<(), JobError> {
     out.file("ked.svg", ked_heat_map(run));
     out.file("views.svg", three_views(study, run));
     out.file("placement.svg", placement_chart(study, run));
@@ -26,7 +30,11 @@ pub(super) fn figures(study: &PowertrainStudy, run: &PowertrainRun, out: &mut Ar
             .enumerate()
             .map(|(i, m)| Series {
                 label: m.name.clone(),
-                points: r.points.iter().map(|p| (p.rpm, magnitude(&p.mount_forces[i]))).collect(),
+                points: r
+                    .points
+                    .iter()
+                    .map(|p| (p.rpm, magnitude(&p.mount_forces[i])))
+                    .collect(),
             })
             .collect();
         let title = format!("{}: force transmitted by each mount", r.excitation);
@@ -50,17 +58,32 @@ fn ked_heat_map(run: &PowertrainRun) -> String {
     let n = run.modes.len() as f64;
     let panel = 6.0 * cell_w + 40.0;
     let mut s = Sketch::new(left + 2.0 * panel + 20.0, top + n * cell_h + 40.0);
-    s.text((10.0, 24.0), "Kinetic-energy distribution, % of each mode (dark = 100)", 15.0, Anchor::Start);
+    s.text(
+        (10.0, 24.0),
+        "Kinetic-energy distribution, % of each mode (dark = 100)",
+        15.0,
+        Anchor::Start,
+    );
     for (p, title) in ["c.g. frame", "torque-roll-axis frame"].iter().enumerate() {
         let x0 = left + p as f64 * panel;
         s.text((x0 + 3.0 * cell_w, top - 24.0), title, 13.0, Anchor::Middle);
         for (j, d) in Direction::ALL.iter().enumerate() {
-            s.text((x0 + (j as f64 + 0.5) * cell_w, top - 6.0), d.name(), 12.0, Anchor::Middle);
+            s.text(
+                (x0 + (j as f64 + 0.5) * cell_w, top - 6.0),
+                d.name(),
+                12.0,
+                Anchor::Middle,
+            );
         }
         for (k, m) in run.modes.iter().enumerate() {
             let y = top + k as f64 * cell_h;
             if p == 0 {
-                s.text((10.0, y + 19.0), &format!("{} ({:.2} Hz)", k + 1, m.frequency_hz), 12.0, Anchor::Start);
+                s.text(
+                    (10.0, y + 19.0),
+                    &format!("{} ({:.2} Hz)", k + 1, m.frequency_hz),
+                    12.0,
+                    Anchor::Start,
+                );
             }
             let ked = if p == 0 { m.ked } else { run.ked_tra[k] };
             for (j, share) in ked.iter().enumerate() {
@@ -68,7 +91,13 @@ fn ked_heat_map(run: &PowertrainRun) -> String {
                 s.rect(x, y, cell_w, cell_h, &heat_colour(*share), Some("#999999"));
                 let ink = if *share > 0.55 { "#ffffff" } else { "#000000" };
                 let label = format!("{:.0}", 100.0 * share);
-                s.text_in((x + cell_w / 2.0, y + 19.0), &label, 12.0, Anchor::Middle, ink);
+                s.text_in(
+                    (x + cell_w / 2.0, y + 19.0),
+                    &label,
+                    12.0,
+                    Anchor::Middle,
+                    ink,
+                );
             }
         }
     }
@@ -85,9 +114,27 @@ struct View {
 }
 
 const VIEWS: [View; 3] = [
-    View { title: "side (from the left)", right: 0, up: 2, right_label: "x forward", up_label: "z up" },
-    View { title: "front (from ahead)", right: 1, up: 2, right_label: "y left", up_label: "z up" },
-    View { title: "top (from above)", right: 0, up: 1, right_label: "x forward", up_label: "y left" },
+    View {
+        title: "side (from the left)",
+        right: 0,
+        up: 2,
+        right_label: "x forward",
+        up_label: "z up",
+    },
+    View {
+        title: "front (from ahead)",
+        right: 1,
+        up: 2,
+        right_label: "y left",
+        up_label: "z up",
+    },
+    View {
+        title: "top (from above)",
+        right: 0,
+        up: 1,
+        right_label: "x forward",
+        up_label: "y left",
+    },
 ];
 
 const COLOURS: [&str; 3] = ["#2ca02c", "#9467bd", "#8c564b"];
@@ -95,7 +142,12 @@ const COLOURS: [&str; 3] = ["#2ca02c", "#9467bd", "#8c564b"];
 fn three_views(study: &PowertrainStudy, run: &PowertrainRun) -> String {
     let (w, h, margin) = (360.0, 360.0, 40.0);
     let mut s = Sketch::new(3.0 * w, h + 70.0);
-    s.text((10.0, 22.0), "TRA (red), elastic axes (dashed), crankshaft (grey), mounts (circles), c.g. (black)", 13.0, Anchor::Start);
+    s.text(
+        (10.0, 22.0),
+        "TRA (red), elastic axes (dashed), crankshaft (grey), mounts (circles), c.g. (black)",
+        13.0,
+        Anchor::Start,
+    );
     let cg = study.system.bodies[0].centre_of_gravity;
     let mut pts: Vec<Vector3<f64>> = study.system.mounts.iter().map(|m| m.position).collect();
     pts.push(cg);
@@ -109,11 +161,38 @@ fn three_views(study: &PowertrainStudy, run: &PowertrainRun) -> String {
                 40.0 + h / 2.0 - (p[view.up] - cg[view.up]) * scale,
             )
         };
-        s.rect(x0 + margin / 2.0, 40.0 + margin / 2.0, w - margin, h - margin, "#ffffff", Some("#cccccc"));
-        s.text((x0 + w / 2.0, 40.0 + h + 10.0), view.title, 13.0, Anchor::Middle);
-        s.text((x0 + w - margin, 40.0 + h - margin / 2.0 - 4.0), &format!("{} →", view.right_label), 10.0, Anchor::End);
-        s.text((x0 + margin, 40.0 + margin / 2.0 + 12.0), &format!("↑ {}", view.up_label), 10.0, Anchor::Start);
-        let line = |s: &mut Sketch, p: &Vector3<f64>, d: &Vector3<f64>, colour: &str, width: f64, dash: bool| {
+        s.rect(
+            x0 + margin / 2.0,
+            40.0 + margin / 2.0,
+            w - margin,
+            h - margin,
+            "#ffffff",
+            Some("#cccccc"),
+        );
+        s.text(
+            (x0 + w / 2.0, 40.0 + h + 10.0),
+            view.title,
+            13.0,
+            Anchor::Middle,
+        );
+        s.text(
+            (x0 + w - margin, 40.0 + h - margin / 2.0 - 4.0),
+            &format!("{} →", view.right_label),
+            10.0,
+            Anchor::End,
+        );
+        s.text(
+            (x0 + margin, 40.0 + margin / 2.0 + 12.0),
+            &format!("↑ {}", view.up_label),
+            10.0,
+            Anchor::Start,
+        );
+        let line = |s: &mut Sketch,
+                    p: &Vector3<f64>,
+                    d: &Vector3<f64>,
+                    colour: &str,
+                    width: f64,
+                    dash: bool| {
             let a = to_px(&(p - d * extent));
             let b = to_px(&(p + d * extent));
             s.line(a, b, colour, width, dash);
@@ -122,7 +201,14 @@ fn three_views(study: &PowertrainStudy, run: &PowertrainRun) -> String {
         for (k, a) in run.elastic.axes.iter().enumerate() {
             line(&mut s, &a.point, &a.direction, COLOURS[k], 1.5, true);
         }
-        line(&mut s, &run.tra.point, &run.tra.direction, "#d62728", 2.5, false);
+        line(
+            &mut s,
+            &run.tra.point,
+            &run.tra.direction,
+            "#d62728",
+            2.5,
+            false,
+        );
         for m in &study.system.mounts {
             let p = to_px(&m.position);
             s.circle(p, 6.0, "#1f77b4");
@@ -131,8 +217,19 @@ fn three_views(study: &PowertrainStudy, run: &PowertrainRun) -> String {
         s.circle(to_px(&cg), 4.0, "#000000");
     }
     for (k, c) in COLOURS.iter().enumerate() {
-        s.line((10.0 + 140.0 * k as f64, h + 62.0), (40.0 + 140.0 * k as f64, h + 62.0), c, 1.5, true);
-        s.text((45.0 + 140.0 * k as f64, h + 66.0), &format!("elastic axis {}", k + 1), 11.0, Anchor::Start);
+        s.line(
+            (10.0 + 140.0 * k as f64, h + 62.0),
+            (40.0 + 140.0 * k as f64, h + 62.0),
+            c,
+            1.5,
+            true,
+        );
+        s.text(
+            (45.0 + 140.0 * k as f64, h + 66.0),
+            &format!("elastic axis {}", k + 1),
+            11.0,
+            Anchor::Start,
+        );
     }
     s.finish()
 }
@@ -153,35 +250,91 @@ fn placement_chart(study: &PowertrainStudy, run: &PowertrainRun) -> String {
     let n = run.placement.len() as f64;
     let mut s = Sketch::new(width, top + n * row + 60.0);
     let x = |f: f64| left + f / top_hz * (width - left - right);
-    s.text((10.0, 24.0), "Mode frequencies against their bands (grey), Engles' 0.7 × idle and Pickford's 0.4 × idle", 13.0, Anchor::Start);
+    s.text(
+        (10.0, 24.0),
+        "Mode frequencies against their bands (grey), Engles' 0.7 × idle and Pickford's 0.4 × idle",
+        13.0,
+        Anchor::Start,
+    );
     for (k, r) in run.placement.iter().enumerate() {
         let y = top + k as f64 * row;
-        s.text((10.0, y + row / 2.0 + 4.0), &format!("{} {} ({:.2} Hz)", r.mode, r.dominant.name(), r.frequency_hz), 12.0, Anchor::Start);
+        s.text(
+            (10.0, y + row / 2.0 + 4.0),
+            &format!(
+                "{} {} ({:.2} Hz)",
+                r.mode,
+                r.dominant.name(),
+                r.frequency_hz
+            ),
+            12.0,
+            Anchor::Start,
+        );
         if let Some(b) = &r.band {
-            s.rect(x(b.low_hz), y + 6.0, x(b.high_hz) - x(b.low_hz), row - 12.0, "#dddddd", None);
+            s.rect(
+                x(b.low_hz),
+                y + 6.0,
+                x(b.high_hz) - x(b.low_hz),
+                row - 12.0,
+                "#dddddd",
+                None,
+            );
         }
         let ok = r.in_band() && r.meets_ked();
-        s.circle((x(r.frequency_hz), y + row / 2.0), 6.0, if ok { "#2ca02c" } else { "#d62728" });
+        s.circle(
+            (x(r.frequency_hz), y + row / 2.0),
+            6.0,
+            if ok { "#2ca02c" } else { "#d62728" },
+        );
     }
     let bottom = top + n * row;
     let mut rule = |f: f64, label: &str, colour: &str| {
         s.line((x(f), top - 6.0), (x(f), bottom), colour, 1.5, true);
         s.text((x(f), bottom + 14.0), label, 10.0, Anchor::Middle);
     };
-    rule(p.idle_factor * idle, &format!("{} × idle", p.idle_factor), "#d62728");
-    rule(p.pickford_factor * idle, &format!("{} × idle", p.pickford_factor), "#ff7f0e");
+    rule(
+        p.idle_factor * idle,
+        &format!("{} × idle", p.idle_factor),
+        "#d62728",
+    );
+    rule(
+        p.pickford_factor * idle,
+        &format!("{} × idle", p.pickford_factor),
+        "#ff7f0e",
+    );
     rule(idle, "idle firing", "#000000");
     if let Some((f, _)) = &p.wheel_hop {
         rule(*f, "wheel hop", "#1f77b4");
     }
-    s.line((left, bottom + 24.0), (width - right, bottom + 24.0), "#000000", 1.0, false);
+    s.line(
+        (left, bottom + 24.0),
+        (width - right, bottom + 24.0),
+        "#000000",
+        1.0,
+        false,
+    );
     let step = if top_hz > 40.0 { 10.0 } else { 5.0 };
     let mut f = 0.0;
     while f <= top_hz {
-        s.line((x(f), bottom + 24.0), (x(f), bottom + 28.0), "#000000", 1.0, false);
-        s.text((x(f), bottom + 40.0), &format!("{f:.0}"), 10.0, Anchor::Middle);
+        s.line(
+            (x(f), bottom + 24.0),
+            (x(f), bottom + 28.0),
+            "#000000",
+            1.0,
+            false,
+        );
+        s.text(
+            (x(f), bottom + 40.0),
+            &format!("{f:.0}"),
+            10.0,
+            Anchor::Middle,
+        );
         f += step;
     }
-    s.text((width - right, bottom + 54.0), "frequency (Hz)", 11.0, Anchor::End);
+    s.text(
+        (width - right, bottom + 54.0),
+        "frequency (Hz)",
+        11.0,
+        Anchor::End,
+    );
     s.finish()
 }

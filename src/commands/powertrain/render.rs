@@ -12,7 +12,17 @@ use crate::study::powertrain::PowertrainStudy;
 use super::run::PowertrainRun;
 
 /// The contract header of ked.csv (DESIGN.md), percent of each mode's kinetic energy.
-const KED_HEADER: [&str; 9] = ["mode", "frequency_hz", "x", "y", "z", "roll", "pitch", "yaw", "dominant"];
+const KED_HEADER: [&str; 9] = [
+    "mode",
+    "frequency_hz",
+    "x",
+    "y",
+    "z",
+    "roll",
+    "pitch",
+    "yaw",
+    "dominant",
+];
 
 fn ked_table(run: &PowertrainRun, tra_frame: bool) -> Table {
     let mut t = Table::new(&KED_HEADER);
@@ -33,12 +43,25 @@ fn v3(v: &Vector3<f64>) -> [String; 3] {
 
 fn tra_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
     let mut t = Table::new(&[
-        "axis", "point_x", "point_y", "point_z", "direction_x", "direction_y", "direction_z",
-        "angle_to_tra_deg", "distance_to_tra", "rotational_stiffness", "screw_pitch", "length_unit",
+        "axis",
+        "point_x",
+        "point_y",
+        "point_z",
+        "direction_x",
+        "direction_y",
+        "direction_z",
+        "angle_to_tra_deg",
+        "distance_to_tra",
+        "rotational_stiffness",
+        "screw_pitch",
+        "length_unit",
         "rotational_stiffness_unit",
     ]);
     let u = study.units;
-    let units = [u.length().to_string(), format!("{}·{}/rad", u.force(), u.length())];
+    let units = [
+        u.length().to_string(),
+        format!("{}·{}/rad", u.force(), u.length()),
+    ];
     let tra = &run.tra;
     let row = |name: &str, p: &Vector3<f64>, d: &Vector3<f64>, extra: [String; 4]| {
         let mut r = vec![name.to_string()];
@@ -51,8 +74,18 @@ fn tra_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
     use crate::analysis::powertrain::axes::{angle_between_deg, line_distance};
     let cg = study.system.bodies[0].centre_of_gravity;
     let crank_angle = num(tra.angle_to_crankshaft_deg);
-    t.push(row("torque_roll_axis", &tra.point, &tra.direction, ["0".into(), "0".into(), String::new(), String::new()]));
-    t.push(row("crankshaft", &cg, &study.crankshaft_axis, [crank_angle, "0".into(), String::new(), String::new()]));
+    t.push(row(
+        "torque_roll_axis",
+        &tra.point,
+        &tra.direction,
+        ["0".into(), "0".into(), String::new(), String::new()],
+    ));
+    t.push(row(
+        "crankshaft",
+        &cg,
+        &study.crankshaft_axis,
+        [crank_angle, "0".into(), String::new(), String::new()],
+    ));
     for (k, a) in run.elastic.axes.iter().enumerate() {
         t.push(row(
             &format!("elastic_axis_{}", k + 1),
@@ -60,21 +93,47 @@ fn tra_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
             &a.direction,
             [
                 num(angle_between_deg(&a.direction, &tra.direction)),
-                num(line_distance(&a.point, &a.direction, &tra.point, &tra.direction)),
+                num(line_distance(
+                    &a.point,
+                    &a.direction,
+                    &tra.point,
+                    &tra.direction,
+                )),
                 num(a.rotational_stiffness),
                 num(a.screw_pitch),
             ],
         ));
     }
     let c = &run.elastic.centre;
-    t.push(row("elastic_centre", c, &Vector3::zeros(), [String::new(), num((c - tra.point).cross(&tra.direction).norm()), String::new(), String::new()]));
+    t.push(row(
+        "elastic_centre",
+        c,
+        &Vector3::zeros(),
+        [
+            String::new(),
+            num((c - tra.point).cross(&tra.direction).norm()),
+            String::new(),
+            String::new(),
+        ],
+    ));
     t
 }
 
 fn statics_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
     let mut t = Table::new(&[
-        "case", "mount", "deflection_u", "deflection_v", "deflection_w", "force_x", "force_y", "force_z",
-        "force_u", "force_v", "force_w", "length_unit", "force_unit",
+        "case",
+        "mount",
+        "deflection_u",
+        "deflection_v",
+        "deflection_w",
+        "force_x",
+        "force_y",
+        "force_z",
+        "force_u",
+        "force_v",
+        "force_w",
+        "length_unit",
+        "force_unit",
     ]);
     for case in &run.statics {
         for (m, load) in study.system.mounts.iter().zip(&case.mounts) {
@@ -92,18 +151,39 @@ fn statics_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
 
 fn placement_table(run: &PowertrainRun) -> Table {
     let mut t = Table::new(&[
-        "mode", "frequency_hz", "dominant", "band_low_hz", "band_high_hz", "in_band", "ked_dominant",
-        "min_ked", "below_idle_rule", "below_pickford", "wheel_hop_separation_hz",
+        "mode",
+        "frequency_hz",
+        "dominant",
+        "band_low_hz",
+        "band_high_hz",
+        "in_band",
+        "ked_dominant",
+        "min_ked",
+        "below_idle_rule",
+        "below_pickford",
+        "wheel_hop_separation_hz",
     ]);
     let flag = |b: bool| if b { "1" } else { "0" }.to_string();
     for p in &run.placement {
         let (lo, hi, k) = match &p.band {
-            Some(b) => (num(b.low_hz), num(b.high_hz), b.min_ked.map(num).unwrap_or_default()),
+            Some(b) => (
+                num(b.low_hz),
+                num(b.high_hz),
+                b.min_ked.map(num).unwrap_or_default(),
+            ),
             None => Default::default(),
         };
         t.push(vec![
-            p.mode.to_string(), num(p.frequency_hz), p.dominant.name().into(), lo, hi, flag(p.in_band()),
-            num(p.ked_dominant), k, flag(p.below_idle_rule), flag(p.below_pickford),
+            p.mode.to_string(),
+            num(p.frequency_hz),
+            p.dominant.name().into(),
+            lo,
+            hi,
+            flag(p.in_band()),
+            num(p.ked_dominant),
+            k,
+            flag(p.below_idle_rule),
+            flag(p.below_pickford),
             p.wheel_hop_separation_hz.map(num).unwrap_or_default(),
         ]);
     }
@@ -112,7 +192,16 @@ fn placement_table(run: &PowertrainRun) -> Table {
 
 fn response_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
     let mut t = Table::new(&[
-        "excitation", "rpm", "frequency_hz", "location", "quantity", "x", "y", "z", "magnitude", "unit",
+        "excitation",
+        "rpm",
+        "frequency_hz",
+        "location",
+        "quantity",
+        "x",
+        "y",
+        "z",
+        "magnitude",
+        "unit",
     ]);
     let u = study.units;
     let accel = format!("{}/s²", u.length());
@@ -121,8 +210,16 @@ fn response_table(study: &PowertrainStudy, run: &PowertrainRun) -> Table {
             let omega2 = (2.0 * std::f64::consts::PI * p.frequency_hz).powi(2);
             let mut push = |loc: &str, q: &str, v: [nalgebra::Complex<f64>; 3], unit: &str| {
                 t.push(vec![
-                    r.excitation.clone(), num(p.rpm), num(p.frequency_hz), loc.into(), q.into(),
-                    num(v[0].norm()), num(v[1].norm()), num(v[2].norm()), num(magnitude(&v)), unit.into(),
+                    r.excitation.clone(),
+                    num(p.rpm),
+                    num(p.frequency_hz),
+                    loc.into(),
+                    q.into(),
+                    num(v[0].norm()),
+                    num(v[1].norm()),
+                    num(v[2].norm()),
+                    num(magnitude(&v)),
+                    unit.into(),
                 ]);
             };
             for (m, f) in study.system.mounts.iter().zip(&p.mount_forces) {
@@ -152,7 +249,10 @@ pub(super) fn tables(study: &PowertrainStudy, run: &PowertrainRun, out: &mut Art
     if !run.responses.is_empty() {
         out.file("response.csv", response_table(study, run).to_csv());
     }
-    out.file("report.md", report(study, run, &ked, &ked_tra, &placement).into_bytes());
+    out.file(
+        "report.md",
+        report(study, run, &ked, &ked_tra, &placement).into_bytes(),
+    );
 }
 
 fn percent_table(t: &Table) -> Table {
@@ -167,7 +267,13 @@ fn percent_table(t: &Table) -> Table {
     p
 }
 
-fn report(study: &PowertrainStudy, run: &PowertrainRun, ked: &Table, ked_tra: &Table, placement: &Table) -> String {
+fn report(
+    study: &PowertrainStudy,
+    run: &PowertrainRun,
+    ked: &Table,
+    ked_tra: &Table,
+    placement: &Table,
+) -> String {
     let u = study.units;
     let mut md = Markdown::new(&study.name);
     md.para(&study.description);
@@ -208,19 +314,50 @@ fn report(study: &PowertrainStudy, run: &PowertrainRun, ked: &Table, ked_tra: &T
     ));
     md.heading("Static deflection and mount loads");
     md.para(&format!("Forces of the mounts on the unit ({}); deflections in each mount's axes u, v, w ({}). Statics.csv holds every component.", u.force(), u.length()));
-    let mut t = Table::new(&["case", "c.g. translation", "rotation (mrad)", "largest mount force"]);
+    let mut t = Table::new(&[
+        "case",
+        "c.g. translation",
+        "rotation (mrad)",
+        "largest mount force",
+    ]);
     for c in &run.statics {
-        let worst = c.mounts.iter().zip(&study.system.mounts).map(|(l, m)| (l.force_global.norm(), &m.name)).max_by(|a, b| a.0.total_cmp(&b.0));
+        let worst = c
+            .mounts
+            .iter()
+            .zip(&study.system.mounts)
+            .map(|(l, m)| (l.force_global.norm(), &m.name))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
         t.push(vec![
             c.name.clone(),
-            format!("({}, {}, {}) {}", sig(c.translation.x, 3), sig(c.translation.y, 3), sig(c.translation.z, 3), u.length()),
-            format!("({}, {}, {})", sig(1e3 * c.rotation.x, 3), sig(1e3 * c.rotation.y, 3), sig(1e3 * c.rotation.z, 3)),
-            worst.map(|(f, n)| format!("{} {} at {n}", sig(f, 4), u.force())).unwrap_or_default(),
+            format!(
+                "({}, {}, {}) {}",
+                sig(c.translation.x, 3),
+                sig(c.translation.y, 3),
+                sig(c.translation.z, 3),
+                u.length()
+            ),
+            format!(
+                "({}, {}, {})",
+                sig(1e3 * c.rotation.x, 3),
+                sig(1e3 * c.rotation.y, 3),
+                sig(1e3 * c.rotation.z, 3)
+            ),
+            worst
+                .map(|(f, n)| format!("{} {} at {n}", sig(f, 4), u.force()))
+                .unwrap_or_default(),
         ]);
     }
     md.table(&t);
     if let Some(d) = &study.drive {
-        md.para(&format!("Drive torque: {} × {} × {} = {} {}·{} about the crankshaft.", d.engine_torque, d.first_gear, d.final_drive, sig(d.reaction(), 5), u.force(), u.length()));
+        md.para(&format!(
+            "Drive torque: {} × {} × {} = {} {}·{} about the crankshaft.",
+            d.engine_torque,
+            d.first_gear,
+            d.final_drive,
+            sig(d.reaction(), 5),
+            u.force(),
+            u.length()
+        ));
     }
     responses_section(study, run, &mut md);
     md.heading("Optimisation");
@@ -236,12 +373,24 @@ fn responses_section(study: &PowertrainStudy, run: &PowertrainRun, md: &mut Mark
     let mut t = Table::new(&["excitation", "mount", "peak transmitted force", "at rpm"]);
     for r in &run.responses {
         for (i, m) in study.system.mounts.iter().enumerate() {
-            let best = r.points.iter().map(|p| (magnitude(&p.mount_forces[i]), p.rpm)).max_by(|a, b| a.0.total_cmp(&b.0));
+            let best = r
+                .points
+                .iter()
+                .map(|p| (magnitude(&p.mount_forces[i]), p.rpm))
+                .max_by(|a, b| a.0.total_cmp(&b.0));
             if let Some((f, rpm)) = best {
-                t.push(vec![r.excitation.clone(), m.name.clone(), format!("{} {}", sig(f, 4), study.units.force()), sig(rpm, 4)]);
+                t.push(vec![
+                    r.excitation.clone(),
+                    m.name.clone(),
+                    format!("{} {}", sig(f, 4), study.units.force()),
+                    sig(rpm, 4),
+                ]);
             }
         }
-        md.image(&format!("{} transmitted force", r.excitation), &format!("response_{}.svg", r.excitation));
+        md.image(
+            &format!("{} transmitted force", r.excitation),
+            &format!("response_{}.svg", r.excitation),
+        );
     }
     md.para("Peaks are the largest grid value over the rpm range (a speed sweep, not a refined resonance).");
     md.table(&t);
@@ -251,8 +400,19 @@ fn responses_section(study: &PowertrainStudy, run: &PowertrainRun, md: &mut Mark
 pub(super) fn console(study: &PowertrainStudy, run: &PowertrainRun) -> String {
     let mut t = Table::new(&["mode", "Hz", "dominant", "KED %"]);
     for (k, m) in run.modes.iter().enumerate() {
-        t.push(vec![(k + 1).to_string(), sig(m.frequency_hz, 4), m.dominant.name().into(), sig(100.0 * m.ked[m.dominant.index()], 3)]);
+        t.push(vec![
+            (k + 1).to_string(),
+            sig(m.frequency_hz, 4),
+            m.dominant.name().into(),
+            sig(100.0 * m.ked[m.dominant.index()], 3),
+        ]);
     }
     let _ = Direction::ALL;
-    format!("{}\n{}TRA {:.2}° from the crankshaft; nearest elastic axis {:.2}° from the TRA\n", study.name, t.to_text(), run.tra.angle_to_crankshaft_deg, run.tra_to_elastic.1)
+    format!(
+        "{}\n{}TRA {:.2}° from the crankshaft; nearest elastic axis {:.2}° from the TRA\n",
+        study.name,
+        t.to_text(),
+        run.tra.angle_to_crankshaft_deg,
+        run.tra_to_elastic.1
+    )
 }

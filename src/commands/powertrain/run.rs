@@ -4,8 +4,8 @@ use nalgebra::Vector3;
 
 use crate::analysis::powertrain::axes::{angle_between_deg, line_distance};
 use crate::analysis::powertrain::{
-    elastic_axes, ked_in_frame, powertrain_modes, response_sweep, static_loads,
-    torque_roll_axis, ElasticAxes, ForcedResponse, PowertrainMode, StaticCase, TorqueRollAxis,
+    elastic_axes, ked_in_frame, powertrain_modes, response_sweep, static_loads, torque_roll_axis,
+    ElasticAxes, ForcedResponse, PowertrainMode, StaticCase, TorqueRollAxis,
 };
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialModel};
@@ -85,11 +85,16 @@ fn failed(what: &str) -> JobError {
 pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
     let system = &study.system;
     let model = system.assemble();
-    let modes = powertrain_modes(&model).ok_or_else(|| failed("the mass matrix is not positive definite"))?;
+    let modes = powertrain_modes(&model)
+        .ok_or_else(|| failed("the mass matrix is not positive definite"))?;
     let tra = torque_roll_axis(system, &study.crankshaft_axis)
         .ok_or_else(|| failed("the inertia tensor cannot be inverted"))?;
-    let ked_tra = modes.iter().map(|m| ked_in_frame(&model, m, &tra.frame)).collect();
-    let elastic = elastic_axes(system, &model).ok_or_else(|| failed("the stiffness matrix is singular"))?;
+    let ked_tra = modes
+        .iter()
+        .map(|m| ked_in_frame(&model, m, &tra.frame))
+        .collect();
+    let elastic =
+        elastic_axes(system, &model).ok_or_else(|| failed("the stiffness matrix is singular"))?;
     let tra_to_elastic = (0..3)
         .map(|k| {
             let a = &elastic.axes[k];
@@ -107,14 +112,23 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         .excitations
         .iter()
         .map(|e| {
-            response_sweep(system, &model, e, &study.rpm, &points)
-                .ok_or_else(|| failed(&format!("{}: the dynamic stiffness is singular at some speed; add damping", e.name())))
+            response_sweep(system, &model, e, &study.rpm, &points).ok_or_else(|| {
+                failed(&format!(
+                    "{}: the dynamic stiffness is singular at some speed; add damping",
+                    e.name()
+                ))
+            })
         })
         .collect::<Result<Vec<_>, _>>()?;
     let placement = placement(study, &modes);
     let (m2, k2) = model.restricted(&[Direction::Z, Direction::Pitch]);
     let pitch_plane_hz = generalised_symmetric_eigen(&k2, &m2)
-        .map(|e| e.values.iter().map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect())
+        .map(|e| {
+            e.values
+                .iter()
+                .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+                .collect()
+        })
         .unwrap_or_default();
     Ok(PowertrainRun {
         model,
@@ -132,7 +146,11 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
 
 fn statics(study: &PowertrainStudy, model: &SpatialModel) -> Result<Vec<StaticCase>, JobError> {
     let system = &study.system;
-    let weight = Vector3::new(0.0, 0.0, -system.bodies[0].mass * study.units.standard_gravity());
+    let weight = Vector3::new(
+        0.0,
+        0.0,
+        -system.bodies[0].mass * study.units.standard_gravity(),
+    );
     let mut cases = vec![("weight", weight, Vector3::zeros())];
     if let Some(d) = &study.drive {
         let torque = study.crankshaft_axis * d.reaction();
@@ -141,7 +159,10 @@ fn statics(study: &PowertrainStudy, model: &SpatialModel) -> Result<Vec<StaticCa
     }
     cases
         .into_iter()
-        .map(|(name, f, m)| static_loads(system, model, name, f, m).ok_or_else(|| failed("the stiffness matrix is singular")))
+        .map(|(name, f, m)| {
+            static_loads(system, model, name, f, m)
+                .ok_or_else(|| failed("the stiffness matrix is singular"))
+        })
         .collect()
 }
 
@@ -159,7 +180,10 @@ fn placement(study: &PowertrainStudy, modes: &[PowertrainMode]) -> Vec<Placement
             ked_dominant: m.ked[m.dominant.index()],
             below_idle_rule: m.frequency_hz < p.idle_factor * idle,
             below_pickford: m.frequency_hz < p.pickford_factor * idle,
-            wheel_hop_separation_hz: p.wheel_hop.as_ref().map(|(f, _)| (m.frequency_hz - f).abs()),
+            wheel_hop_separation_hz: p
+                .wheel_hop
+                .as_ref()
+                .map(|(f, _)| (m.frequency_hz - f).abs()),
         })
         .collect()
 }

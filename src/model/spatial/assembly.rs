@@ -37,7 +37,8 @@ fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
 /// `offset` from the c.g.: u + θ × r = [I, −[r]×] q.
 pub fn point_map(offset: &Vector3<f64>) -> Matrix3x6<f64> {
     let mut t = Matrix3x6::zeros();
-    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
+    t.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&Matrix3::identity());
     t.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(offset)));
     t
 }
@@ -129,9 +130,8 @@ impl SpatialModel {
     /// `[Z, Pitch]` is the pitch plane.
     pub fn restricted(&self, directions: &[Direction]) -> (DMatrix<f64>, DMatrix<f64>) {
         let idx: Vec<usize> = directions.iter().map(|d| d.index()).collect();
-        let pick = |a: &DMatrix<f64>| {
-            DMatrix::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])])
-        };
+        let pick =
+            |a: &DMatrix<f64>| DMatrix::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
         (pick(&self.mass), pick(&self.stiffness))
     }
 }

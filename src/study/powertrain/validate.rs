@@ -9,8 +9,7 @@ use nalgebra::Vector3;
 use toml::Spanned;
 
 use super::schema::{
-    BandSpec, DirectionSpec, ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile,
-    PowertrainSpec,
+    BandSpec, DirectionSpec, ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile, PowertrainSpec,
 };
 use super::{Band, DriveTorque, Placement, PowertrainStudy};
 use crate::analysis::powertrain::{check_restrained, Excitation};
@@ -55,12 +54,22 @@ impl Check<'_> {
     fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
         let x = *v.get_ref();
         if !x.is_finite() || x <= 0.0 {
-            return self.err(v.span(), key, format!("expected a positive finite {what}, found {x}"));
+            return self.err(
+                v.span(),
+                key,
+                format!("expected a positive finite {what}, found {x}"),
+            );
         }
         Ok(x)
     }
 
-    fn numbers(&self, v: &Spanned<Vec<f64>>, key: &str, len: usize, what: &str) -> Result<Vec<f64>> {
+    fn numbers(
+        &self,
+        v: &Spanned<Vec<f64>>,
+        key: &str,
+        len: usize,
+        what: &str,
+    ) -> Result<Vec<f64>> {
         let xs = v.get_ref();
         if xs.len() != len || xs.iter().any(|x| !x.is_finite()) {
             return self.err(
@@ -76,11 +85,22 @@ impl Check<'_> {
         Ok(Vector3::from_vec(self.numbers(v, key, 3, "x, y, z")?))
     }
 
-    fn identifier(&self, name: &Spanned<String>, key: &str, seen: &mut HashSet<String>) -> Result<String> {
+    fn identifier(
+        &self,
+        name: &Spanned<String>,
+        key: &str,
+        seen: &mut HashSet<String>,
+    ) -> Result<String> {
         let s = name.get_ref();
-        let ok = !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let ok = !s.is_empty()
+            && s.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if !ok {
-            return self.err(name.span(), key, format!("expected a name of letters, digits, `_` or `-`, found `{s}`"));
+            return self.err(
+                name.span(),
+                key,
+                format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
+            );
         }
         if !seen.insert(s.clone()) {
             return self.err(name.span(), key, format!("`{s}` is defined twice"));
@@ -90,20 +110,39 @@ impl Check<'_> {
 
     fn run(&self, file: &PowertrainFile) -> Result<PowertrainStudy> {
         if let Some(r) = &file.study.rigid_counterpart {
-            return self.err(r.span(), "study.rigid_counterpart", "a powertrain study has no rigid counterpart");
+            return self.err(
+                r.span(),
+                "study.rigid_counterpart",
+                "a powertrain study has no rigid counterpart",
+            );
         }
         let units = file.study.units;
         let spec = file.powertrain.get_ref();
         let body = self.body(spec)?;
         let crankshaft_axis = self.unit(&spec.crankshaft_axis, "powertrain.crankshaft_axis")?;
-        let idle_rpm = self.positive(&spec.idle_rpm, "powertrain.idle_rpm", "idle speed in rev/min")?;
-        let firing_order = self.positive(&spec.firing_order, "powertrain.firing_order", "number of firing impulses per revolution")?;
+        let idle_rpm = self.positive(
+            &spec.idle_rpm,
+            "powertrain.idle_rpm",
+            "idle speed in rev/min",
+        )?;
+        let firing_order = self.positive(
+            &spec.firing_order,
+            "powertrain.firing_order",
+            "number of firing impulses per revolution",
+        )?;
         let mounts = self.mounts(&file.mounts, &file.powertrain)?;
-        let system = SpatialSystem { bodies: vec![body], mounts };
+        let system = SpatialSystem {
+            bodies: vec![body],
+            mounts,
+        };
         self.restrained(&system, file)?;
         let drive = match &file.drive {
             Some(d) => Some(DriveTorque {
-                engine_torque: self.positive(&d.engine_torque, "drive.engine_torque", &format!("torque in {}·{}", units.force(), units.length()))?,
+                engine_torque: self.positive(
+                    &d.engine_torque,
+                    "drive.engine_torque",
+                    &format!("torque in {}·{}", units.force(), units.length()),
+                )?,
                 first_gear: self.positive(&d.first_gear, "drive.first_gear", "gear ratio")?,
                 final_drive: self.positive(&d.final_drive, "drive.final_drive", "gear ratio")?,
             }),
@@ -144,9 +183,15 @@ impl Check<'_> {
     fn body(&self, spec: &PowertrainSpec) -> Result<RigidBody> {
         let name = self.identifier(&spec.name, "powertrain.name", &mut HashSet::new())?;
         let mass = self.positive(&spec.mass, "powertrain.mass", "mass")?;
-        let centre_of_gravity = self.point(&spec.centre_of_gravity, "powertrain.centre_of_gravity")?;
+        let centre_of_gravity =
+            self.point(&spec.centre_of_gravity, "powertrain.centre_of_gravity")?;
         let inertia = self.inertia(&spec.inertia)?;
-        Ok(RigidBody { name, mass, inertia, centre_of_gravity })
+        Ok(RigidBody {
+            name,
+            mass,
+            inertia,
+            centre_of_gravity,
+        })
     }
 
     /// The tensor must be positive definite and its principal moments must satisfy the
@@ -157,9 +202,20 @@ impl Check<'_> {
         let (xx, yy, zz) = (*s.xx.get_ref(), *s.yy.get_ref(), *s.zz.get_ref());
         let all = [xx, yy, zz, s.xy, s.xz, s.yz];
         if all.iter().any(|v| !v.is_finite()) {
-            return self.err(spec.span(), key, format!("expected finite moments and products, found {all:?}"));
+            return self.err(
+                spec.span(),
+                key,
+                format!("expected finite moments and products, found {all:?}"),
+            );
         }
-        let i = Inertia { xx, yy, zz, xy: s.xy, xz: s.xz, yz: s.yz };
+        let i = Inertia {
+            xx,
+            yy,
+            zz,
+            xy: s.xy,
+            xz: s.xz,
+            yz: s.yz,
+        };
         let p = i.principal_moments();
         if i.tensor().cholesky().is_none() || p[0] <= 0.0 {
             return self.err(
@@ -181,12 +237,24 @@ impl Check<'_> {
         Ok(i)
     }
 
-    fn mounts(&self, specs: &[Spanned<MountSpec>], at: &Spanned<PowertrainSpec>) -> Result<Vec<Mount>> {
+    fn mounts(
+        &self,
+        specs: &[Spanned<MountSpec>],
+        at: &Spanned<PowertrainSpec>,
+    ) -> Result<Vec<Mount>> {
         if specs.is_empty() {
-            return self.err(at.span(), "mounts", "expected at least one [[mounts]] table");
+            return self.err(
+                at.span(),
+                "mounts",
+                "expected at least one [[mounts]] table",
+            );
         }
         if specs.len() > MAX_MOUNTS {
-            return self.err(specs[MAX_MOUNTS].span(), "mounts", format!("at most {MAX_MOUNTS} mounts"));
+            return self.err(
+                specs[MAX_MOUNTS].span(),
+                "mounts",
+                format!("at most {MAX_MOUNTS} mounts"),
+            );
         }
         let mut seen = HashSet::new();
         specs
@@ -200,17 +268,34 @@ impl Check<'_> {
         let key = |k: &str| format!("mounts[{i}].{k}");
         let name = self.identifier(&m.name, &key("name"), seen)?;
         let position = self.point(&m.position, &key("position"))?;
-        let rates = self.three_non_negative(Some(&m.rates), &key("rates"), "rates k_u, k_v, k_w")?;
+        let rates =
+            self.three_non_negative(Some(&m.rates), &key("rates"), "rates k_u, k_v, k_w")?;
         if rates.iter().all(|&k| k == 0.0) {
-            return self.err(m.rates.span(), &key("rates"), "expected at least one positive rate");
+            return self.err(
+                m.rates.span(),
+                &key("rates"),
+                "expected at least one positive rate",
+            );
         }
-        let damping = self.three_non_negative(m.damping.as_ref(), &key("damping"), "viscous rates along u, v, w")?;
+        let damping = self.three_non_negative(
+            m.damping.as_ref(),
+            &key("damping"),
+            "viscous rates along u, v, w",
+        )?;
         let loss_factor = match &m.loss_factor {
             Some(v) if v.get_ref().len() == 1 => {
-                let x = self.three_non_negative(Some(&Spanned::new(v.span(), vec![v.get_ref()[0]; 3])), &key("loss_factor"), "loss factors")?;
+                let x = self.three_non_negative(
+                    Some(&Spanned::new(v.span(), vec![v.get_ref()[0]; 3])),
+                    &key("loss_factor"),
+                    "loss factors",
+                )?;
                 x
             }
-            other => self.three_non_negative(other.as_ref(), &key("loss_factor"), "loss factors (one, or one per axis)")?,
+            other => self.three_non_negative(
+                other.as_ref(),
+                &key("loss_factor"),
+                "loss factors (one, or one per axis)",
+            )?,
         };
         let orientation = self.orientation(m, &key)?;
         if let Some(to) = &m.to {
@@ -218,10 +303,24 @@ impl Check<'_> {
                 return self.err(to.span(), &key("to"), format!("unknown body `{}`: a powertrain study has one body, so a mount goes to `ground`", to.get_ref()));
             }
         }
-        Ok(Mount { name, body: 0, to: MountEnd::Ground, position, orientation, rates, damping, loss_factor })
+        Ok(Mount {
+            name,
+            body: 0,
+            to: MountEnd::Ground,
+            position,
+            orientation,
+            rates,
+            damping,
+            loss_factor,
+        })
     }
 
-    fn three_non_negative(&self, v: Option<&Spanned<Vec<f64>>>, key: &str, what: &str) -> Result<[f64; 3]> {
+    fn three_non_negative(
+        &self,
+        v: Option<&Spanned<Vec<f64>>>,
+        key: &str,
+        what: &str,
+    ) -> Result<[f64; 3]> {
         let Some(v) = v else { return Ok([0.0; 3]) };
         let xs = self.numbers(v, key, 3, what)?;
         if xs.iter().any(|&x| x < 0.0) {
@@ -232,20 +331,35 @@ impl Check<'_> {
 
     fn orientation(&self, m: &MountSpec, key: &dyn Fn(&str) -> String) -> Result<Orientation> {
         match (&m.euler_deg, &m.axes) {
-            (Some(e), Some(_)) => self.err(e.span(), &key("euler_deg"), "give euler_deg or axes, not both"),
+            (Some(e), Some(_)) => self.err(
+                e.span(),
+                &key("euler_deg"),
+                "give euler_deg or axes, not both",
+            ),
             (Some(e), None) => {
                 let a = self.numbers(e, &key("euler_deg"), 3, "roll, pitch, yaw in degrees")?;
-                Ok(Orientation::from_euler(a[0].to_radians(), a[1].to_radians(), a[2].to_radians()))
+                Ok(Orientation::from_euler(
+                    a[0].to_radians(),
+                    a[1].to_radians(),
+                    a[2].to_radians(),
+                ))
             }
             (None, Some(a)) => {
                 let rows = a.get_ref();
-                let ok = rows.len() == 3 && rows.iter().all(|r| r.len() == 3 && r.iter().all(|x| x.is_finite()));
+                let ok = rows.len() == 3
+                    && rows
+                        .iter()
+                        .all(|r| r.len() == 3 && r.iter().all(|x| x.is_finite()));
                 if !ok {
                     return self.err(a.span(), &key("axes"), format!("expected three axes u, v, w of three finite numbers each, found {rows:?}"));
                 }
                 let axes = [0, 1, 2].map(|k| Vector3::new(rows[k][0], rows[k][1], rows[k][2]));
                 Orientation::from_axes(axes).or_else(|e| {
-                    self.err(a.span(), &key("axes"), format!("not a rotation: {e} (axes 0, 1, 2 are u, v, w)"))
+                    self.err(
+                        a.span(),
+                        &key("axes"),
+                        format!("not a rotation: {e} (axes 0, 1, 2 are u, v, w)"),
+                    )
                 })
             }
             (None, None) => Ok(Orientation::identity()),
@@ -256,7 +370,9 @@ impl Check<'_> {
     /// share a position.
     fn restrained(&self, system: &SpatialSystem, file: &PowertrainFile) -> Result<()> {
         let model = system.assemble();
-        let Err(free) = check_restrained(system, &model) else { return Ok(()) };
+        let Err(free) = check_restrained(system, &model) else {
+            return Ok(());
+        };
         let mut coincident = Vec::new();
         for (a, ma) in system.mounts.iter().enumerate() {
             for mb in &system.mounts[a + 1..] {
@@ -268,13 +384,29 @@ impl Check<'_> {
         let why = if coincident.is_empty() {
             String::new()
         } else {
-            format!("; mounts {} are at the same position", coincident.join(", "))
+            format!(
+                "; mounts {} are at the same position",
+                coincident.join(", ")
+            )
         };
-        let last = file.mounts.last().map(|m| m.span()).unwrap_or(file.powertrain.span());
-        self.err(last, "mounts", format!("the mounts leave a rigid-body mode unrestrained: {free}{why}"))
+        let last = file
+            .mounts
+            .last()
+            .map(|m| m.span())
+            .unwrap_or(file.powertrain.span());
+        self.err(
+            last,
+            "mounts",
+            format!("the mounts leave a rigid-body mode unrestrained: {free}{why}"),
+        )
     }
 
-    fn excitation(&self, e: &ExcitationSpec, crank: &Vector3<f64>, firing_order: f64) -> Result<(Vec<f64>, Vec<Excitation>)> {
+    fn excitation(
+        &self,
+        e: &ExcitationSpec,
+        crank: &Vector3<f64>,
+        firing_order: f64,
+    ) -> Result<(Vec<f64>, Vec<Excitation>)> {
         let r = e.rpm.get_ref();
         let speed = |v: &Spanned<f64>, key: &str| -> Result<f64> {
             let x = *v.get_ref();
@@ -286,25 +418,47 @@ impl Check<'_> {
         let from = speed(&r.from, "excitation.rpm.from")?;
         let to = speed(&r.to, "excitation.rpm.to")?;
         if to <= from {
-            return self.err(r.to.span(), "excitation.rpm.to", format!("expected a speed above `from` = {from}, found {to}"));
+            return self.err(
+                r.to.span(),
+                "excitation.rpm.to",
+                format!("expected a speed above `from` = {from}, found {to}"),
+            );
         }
         let n = *r.points.get_ref();
         if !(2..=MAX_RPM_POINTS).contains(&n) {
-            return self.err(r.points.span(), "excitation.rpm.points", format!("expected 2 to {MAX_RPM_POINTS} points, found {n}"));
+            return self.err(
+                r.points.span(),
+                "excitation.rpm.points",
+                format!("expected 2 to {MAX_RPM_POINTS} points, found {n}"),
+            );
         }
-        let rpm = (0..n).map(|k| from + (to - from) * k as f64 / (n - 1) as f64).collect();
+        let rpm = (0..n)
+            .map(|k| from + (to - from) * k as f64 / (n - 1) as f64)
+            .collect();
         let mut out = Vec::new();
         if let Some(f) = &e.firing {
             out.push(Excitation::Torque {
                 name: "firing_torque".into(),
                 order: firing_order,
                 axis: *crank,
-                amplitude: self.positive(&f.amplitude, "excitation.firing.amplitude", "torque amplitude")?,
+                amplitude: self.positive(
+                    &f.amplitude,
+                    "excitation.firing.amplitude",
+                    "torque amplitude",
+                )?,
             });
         }
         if let Some(s) = &e.secondary {
-            let m = self.positive(&s.reciprocating_mass, "excitation.secondary.reciprocating_mass", "mass")?;
-            let r = self.positive(&s.crank_radius, "excitation.secondary.crank_radius", "length")?;
+            let m = self.positive(
+                &s.reciprocating_mass,
+                "excitation.secondary.reciprocating_mass",
+                "mass",
+            )?;
+            let r = self.positive(
+                &s.crank_radius,
+                "excitation.secondary.crank_radius",
+                "length",
+            )?;
             let l = self.positive(&s.rod_length, "excitation.secondary.rod_length", "length")?;
             let cylinders = *s.cylinders.get_ref();
             if cylinders != 2 && cylinders != 4 {
@@ -312,7 +466,11 @@ impl Check<'_> {
             }
             let d = direction(*s.direction.get_ref());
             if d.is_rotation() {
-                return self.err(s.direction.span(), "excitation.secondary.direction", format!("expected a force direction x, y or z, found `{}`", d.name()));
+                return self.err(
+                    s.direction.span(),
+                    "excitation.secondary.direction",
+                    format!("expected a force direction x, y or z, found `{}`", d.name()),
+                );
             }
             let mut along = Vector3::zeros();
             along[d.index()] = 1.0;
@@ -329,7 +487,11 @@ impl Check<'_> {
 
     fn points(&self, file: &PowertrainFile) -> Result<Vec<(String, Vector3<f64>)>> {
         if file.points.len() > MAX_POINTS {
-            return self.err(file.points[MAX_POINTS].name.span(), "points", format!("at most {MAX_POINTS} points"));
+            return self.err(
+                file.points[MAX_POINTS].name.span(),
+                "points",
+                format!("at most {MAX_POINTS} points"),
+            );
         }
         let mut seen = HashSet::new();
         file.points
@@ -337,7 +499,10 @@ impl Check<'_> {
             .enumerate()
             .map(|(i, p)| {
                 let name = self.identifier(&p.name, &format!("points[{i}].name"), &mut seen)?;
-                Ok((name, self.point(&p.position, &format!("points[{i}].position"))?))
+                Ok((
+                    name,
+                    self.point(&p.position, &format!("points[{i}].position"))?,
+                ))
             })
             .collect()
     }
@@ -346,19 +511,35 @@ impl Check<'_> {
         let Some(v) = v else { return Ok(default) };
         let x = self.positive(v, key, "factor")?;
         if x > 1.0 {
-            return self.err(v.span(), key, format!("expected a factor in (0, 1], found {x}"));
+            return self.err(
+                v.span(),
+                key,
+                format!("expected a factor in (0, 1], found {x}"),
+            );
         }
         Ok(x)
     }
 
     fn placement(&self, file: &PowertrainFile) -> Result<Placement> {
         let p = file.placement.as_ref();
-        let idle_factor = self.factor(p.and_then(|p| p.idle_factor.as_ref()), "placement.idle_factor", 0.7)?;
-        let pickford_factor = self.factor(p.and_then(|p| p.pickford_factor.as_ref()), "placement.pickford_factor", 0.4)?;
-        let wheel_hop = match p.and_then(|p| p.wheel_hop_hz.as_ref().map(|w| (w, &p.wheel_hop_source))) {
-            Some((w, source)) => Some((self.positive(w, "placement.wheel_hop_hz", "frequency in Hz")?, source.clone())),
-            None => None,
-        };
+        let idle_factor = self.factor(
+            p.and_then(|p| p.idle_factor.as_ref()),
+            "placement.idle_factor",
+            0.7,
+        )?;
+        let pickford_factor = self.factor(
+            p.and_then(|p| p.pickford_factor.as_ref()),
+            "placement.pickford_factor",
+            0.4,
+        )?;
+        let wheel_hop =
+            match p.and_then(|p| p.wheel_hop_hz.as_ref().map(|w| (w, &p.wheel_hop_source))) {
+                Some((w, source)) => Some((
+                    self.positive(w, "placement.wheel_hop_hz", "frequency in Hz")?,
+                    source.clone(),
+                )),
+                None => None,
+            };
         let mut seen = HashSet::new();
         let bands = file
             .bands
@@ -366,30 +547,51 @@ impl Check<'_> {
             .enumerate()
             .map(|(i, b)| self.band(i, b, &mut seen))
             .collect::<Result<Vec<_>>>()?;
-        Ok(Placement { idle_factor, pickford_factor, wheel_hop, bands })
+        Ok(Placement {
+            idle_factor,
+            pickford_factor,
+            wheel_hop,
+            bands,
+        })
     }
 
     fn band(&self, i: usize, b: &BandSpec, seen: &mut HashSet<Direction>) -> Result<Band> {
         let mode = direction(*b.mode.get_ref());
         if !seen.insert(mode) {
-            return self.err(b.mode.span(), &format!("bands[{i}].mode"), format!("a band for `{}` is given twice", mode.name()));
+            return self.err(
+                b.mode.span(),
+                &format!("bands[{i}].mode"),
+                format!("a band for `{}` is given twice", mode.name()),
+            );
         }
         let key = format!("bands[{i}].band_hz");
         let v = self.numbers(&b.band_hz, &key, 2, "low and high edge in Hz")?;
         if !(v[0] >= 0.0 && v[1] > v[0]) {
-            return self.err(b.band_hz.span(), &key, format!("expected 0 ≤ low < high, found {v:?}"));
+            return self.err(
+                b.band_hz.span(),
+                &key,
+                format!("expected 0 ≤ low < high, found {v:?}"),
+            );
         }
         let min_ked = match &b.min_ked {
             Some(k) => {
                 let x = *k.get_ref();
                 if !(0.0..=1.0).contains(&x) {
-                    return self.err(k.span(), &format!("bands[{i}].min_ked"), format!("expected a share from 0 to 1, found {x}"));
+                    return self.err(
+                        k.span(),
+                        &format!("bands[{i}].min_ked"),
+                        format!("expected a share from 0 to 1, found {x}"),
+                    );
                 }
                 Some(x)
             }
             None => None,
         };
-        Ok(Band { mode, low_hz: v[0], high_hz: v[1], min_ked })
+        Ok(Band {
+            mode,
+            low_hz: v[0],
+            high_hz: v[1],
+            min_ked,
+        })
     }
 }
-
