@@ -16,10 +16,11 @@ fn study(name: &str) -> Study {
     Study::load(&path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn solve(s: &Study, solver: &dyn Solver) -> Termination {
+fn solve(s: &Study, solver: &dyn for<'a> Solver<Evaluator<'a>>) -> Termination {
     let ev = Evaluator::new(s.design_space().expect("an optimisation"));
+    let start = ev.evaluate(&ev.space.start()).unwrap();
     solver
-        .minimise(&ev, &ev.space.start(), &mut NoProgress)
+        .minimise(&ev, &start, &mut NoProgress)
         .unwrap()
         .termination
 }

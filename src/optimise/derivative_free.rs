@@ -6,7 +6,7 @@
 //! below the tolerance (`TerminationReason::SolverConverged`), else it reaches its iteration
 //! limit; argmin's particle swarm has no convergence test and always runs its iterations.
 //!
-//! Neighbours: the merit of [`super::sqp`], values from [`super::evaluate`], the
+//! Neighbours: the merit of [`super::sqp`], values from any [`SmoothProblem`], the
 //! [`Solver`] interface of [`super::solver`].
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -19,7 +19,7 @@ use argmin::solver::particleswarm::ParticleSwarm as ArgminParticleSwarm;
 use rand_xoshiro::rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
-use super::evaluate::Evaluator;
+use super::smooth::SmoothProblem;
 use super::solver::{Criterion, Outcome, Progress, Solver, Termination};
 use super::sqp::merit;
 use super::OptimiseError;
@@ -28,22 +28,22 @@ use super::OptimiseError;
 /// not a number (argmin's comparisons need an order).
 const WORST: f64 = f64::MAX / 4.0;
 
-struct Merit<'a> {
-    ev: &'a Evaluator<'a>,
+struct Merit<'a, P> {
+    problem: &'a P,
     f0: f64,
     count: &'a AtomicUsize,
 }
 
-impl CostFunction for Merit<'_> {
+impl<P: SmoothProblem> CostFunction for Merit<'_, P> {
     type Param = Vec<f64>;
     type Output = f64;
 
     fn cost(&self, u: &Self::Param) -> Result<f64, ArgminAnyError> {
         self.count.fetch_add(1, Ordering::Relaxed);
         let u: Vec<f64> = u.iter().map(|v| v.clamp(0.0, 1.0)).collect();
-        match self.ev.evaluate(&self.ev.space.to_physical(&u)) {
+        match self.problem.evaluate_unit(&u) {
             Ok(e) => {
-                let m = merit(&e, self.f0);
+                let m = merit(self.problem, &e, self.f0);
                 Ok(if m.is_nan() { WORST } else { m })
             }
             // A singular design is as bad as it gets, not a reason to stop the search.
@@ -84,17 +84,22 @@ fn termination(reason: Option<&TerminationReason>, converged: Criterion) -> Term
     }
 }
 
-fn finish(
-    ev: &Evaluator,
+fn finish<P: SmoothProblem>(
+    problem: &P,
     u: &[f64],
     iterations: usize,
     count: &AtomicUsize,
     termination: Termination,
-) -> Result<Outcome, OptimiseError> {
+) -> Result<Outcome<P::Design>, OptimiseError> {
     let u: Vec<f64> = u.iter().map(|v| v.clamp(0.0, 1.0)).collect();
-    let best = ev.evaluate(&ev.space.to_physical(&u))?;
+    let best = problem.evaluate_unit(&u)?;
     Ok(Outcome {
-        history: vec![(iterations, best.objective.value, best.violation(), f64::NAN)],
+        history: vec![(
+            iterations,
+            problem.objective(&best),
+            problem.violation(&best),
+            f64::NAN,
+        )],
         best,
         iterations,
         evaluations: count.load(Ordering::Relaxed) + 1,
@@ -102,13 +107,9 @@ fn finish(
     })
 }
 
-fn scale(ev: &Evaluator, x0: &[f64]) -> Result<f64, OptimiseError> {
-    Ok(ev
-        .evaluate(x0)?
-        .objective
-        .value
-        .abs()
-        .max(f64::MIN_POSITIVE))
+/// The objective scale of the merit: |f| at the start.
+fn scale<P: SmoothProblem>(problem: &P, start: &P::Design) -> f64 {
+    problem.objective(start).abs().max(f64::MIN_POSITIVE)
 }
 
 /// argmin's Nelder–Mead, initial simplex of edge 0.2 in the unit cube.
@@ -121,19 +122,19 @@ pub struct NelderMead {
     pub max_iterations: usize,
 }
 
-impl Solver for NelderMead {
+impl<P: SmoothProblem> Solver<P> for NelderMead {
     fn name(&self) -> &'static str {
         "nelder-mead"
     }
 
     fn minimise(
         &self,
-        ev: &Evaluator,
-        x0: &[f64],
+        problem: &P,
+        start: &P::Design,
         _: &mut dyn Progress,
-    ) -> Result<Outcome, OptimiseError> {
-        let u0 = ev.space.to_unit(x0);
-        let f0 = scale(ev, x0)?;
+    ) -> Result<Outcome<P::Design>, OptimiseError> {
+        let u0 = problem.position(start);
+        let f0 = scale(problem, start);
         let count = AtomicUsize::new(0);
         let mut simplex = vec![u0.clone()];
         for j in 0..u0.len() {
@@ -147,21 +148,21 @@ impl Solver for NelderMead {
         }
         let solver = ArgminNelderMead::new(simplex)
             .with_sd_tolerance(self.tolerance * 1e-2)
-            .map_err(|e| solver_error(self.name(), e))?;
+            .map_err(|e| solver_error(Solver::<P>::name(self), e))?;
         let merit = Merit {
-            ev,
+            problem,
             f0,
             count: &count,
         };
         let res = Executor::new(merit, solver)
             .configure(|s| s.max_iters(self.max_iterations as u64 * 10))
             .run()
-            .map_err(|e| solver_error(self.name(), e))?;
+            .map_err(|e| solver_error(Solver::<P>::name(self), e))?;
         let state = res.state();
         let best = state.get_best_param().cloned().unwrap_or(u0);
         let iterations = state.get_iter() as usize;
         let termination = termination(state.get_termination_reason(), Criterion::SimplexSpread);
-        finish(ev, &best, iterations, &count, termination)
+        finish(problem, &best, iterations, &count, termination)
     }
 }
 
@@ -174,42 +175,42 @@ pub struct ParticleSwarm {
     pub max_iterations: usize,
 }
 
-impl Solver for ParticleSwarm {
+impl<P: SmoothProblem> Solver<P> for ParticleSwarm {
     fn name(&self) -> &'static str {
         "particle-swarm"
     }
 
     fn minimise(
         &self,
-        ev: &Evaluator,
-        x0: &[f64],
+        problem: &P,
+        start: &P::Design,
         _: &mut dyn Progress,
-    ) -> Result<Outcome, OptimiseError> {
-        let n = x0.len();
-        let f0 = scale(ev, x0)?;
+    ) -> Result<Outcome<P::Design>, OptimiseError> {
+        let n = problem.dimension();
+        let f0 = scale(problem, start);
         let count = AtomicUsize::new(0);
         let particles = (10 * n).clamp(12, 40);
         let solver: ArgminParticleSwarm<Vec<f64>, f64, _> =
             ArgminParticleSwarm::new((vec![0.0; n], vec![1.0; n]), particles)
                 .with_rng_generator(Xoshiro256PlusPlus::seed_from_u64(self.seed));
         let merit = Merit {
-            ev,
+            problem,
             f0,
             count: &count,
         };
         let res = Executor::new(merit, solver)
             .configure(|s| s.max_iters(self.max_iterations as u64))
             .run()
-            .map_err(|e| solver_error(self.name(), e))?;
+            .map_err(|e| solver_error(Solver::<P>::name(self), e))?;
         let state = res.state();
         let best = state
             .get_best_param()
             .map(|p| p.position.clone())
-            .unwrap_or_else(|| ev.space.to_unit(x0));
+            .unwrap_or_else(|| problem.position(start));
         let iterations = state.get_iter() as usize;
         // argmin's swarm has no convergence test of its own; it says why it stopped.
         let termination = termination(state.get_termination_reason(), Criterion::SimplexSpread);
-        finish(ev, &best, iterations, &count, termination)
+        finish(problem, &best, iterations, &count, termination)
     }
 }
 

@@ -1,6 +1,7 @@
 //! Design optimisation of mounts and dampers: the problem as types ([`problem`]), design
 //! variables onto the model ([`design`]), objective and constraint values ([`evaluate`]) and
-//! their gradients ([`sensitivity`]), the [`Solver`] interface with its [`Termination`]
+//! their gradients ([`sensitivity`]), the problem the solvers see ([`smooth`], implemented
+//! for the FRF problem in [`frf_problem`]), the [`Solver`] interface with its [`Termination`]
 //! ([`solver`]), the minimax SLP with clarabel subproblems ([`sqp`]), argmin's
 //! derivative-free solvers as cross-checks ([`derivative_free`]) and rayon sweeps — grid
 //! search, carpets, Pareto fronts ([`sweep`]).
@@ -70,8 +71,10 @@
 pub mod derivative_free;
 pub mod design;
 pub mod evaluate;
+pub mod frf_problem;
 pub mod problem;
 pub mod sensitivity;
+pub mod smooth;
 pub mod solver;
 pub mod sqp;
 pub mod sweep;
@@ -79,6 +82,7 @@ pub mod sweep;
 pub use design::{Baseline, DesignSpace};
 pub use evaluate::{Evaluation, Evaluator};
 pub use problem::{Algorithm, Method, Problem};
+pub use smooth::{Linearisation, SmoothProblem};
 pub use solver::{Criterion, NoProgress, Outcome, Progress, Solver, Termination};
 
 use crate::analysis::frf::SingularAt;
@@ -96,7 +100,7 @@ pub enum OptimiseError {
 }
 
 /// The solver `algorithm` names, with `method`'s settings.
-pub fn solver_for(algorithm: Algorithm, method: &Method) -> Box<dyn Solver> {
+pub fn solver_for<'a>(algorithm: Algorithm, method: &Method) -> Box<dyn Solver<Evaluator<'a>>> {
     match algorithm {
         Algorithm::Sqp => Box::new(sqp::Slp {
             tolerance: method.tolerance,
@@ -121,5 +125,6 @@ pub fn run(
     progress: &mut dyn Progress,
 ) -> Result<Outcome, OptimiseError> {
     let method = &ev.space.problem.method;
-    solver_for(algorithm, method).minimise(ev, &ev.space.start(), progress)
+    let start = ev.evaluate(&ev.space.start())?;
+    solver_for(algorithm, method).minimise(ev, &start, progress)
 }

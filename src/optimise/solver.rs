@@ -1,14 +1,17 @@
 //! The solver interface, after argmin's (`crates/argmin/src/core/`): a [`Solver`] takes the
-//! problem (an [`Evaluator`]), a start point and an observer ([`Progress`]), and returns an
-//! [`Outcome`] that says why it stopped ([`Termination`]) — the truth, not a guess from the
-//! iteration count.
+//! problem (any [`SmoothProblem`]; the FRF one is the [`Evaluator`]), an evaluated start
+//! design and an observer ([`Progress`]), and returns an [`Outcome`] that says why it stopped
+//! ([`Termination`]) — the truth, not a guess from the iteration count.
 //!
 //! Implemented by the minimax SLP ([`super::sqp::Slp`]), argmin's Nelder–Mead and particle
 //! swarm ([`super::derivative_free`]) and the thesis's grid search ([`super::sweep::Grid`]).
 
 use std::fmt;
 
-use super::evaluate::{Evaluation, Evaluator};
+use super::evaluate::Evaluation;
+#[cfg(doc)]
+use super::evaluate::Evaluator;
+use super::smooth::SmoothProblem;
 use super::OptimiseError;
 
 /// The test a converged solver met.
@@ -83,11 +86,11 @@ impl fmt::Display for Termination {
     }
 }
 
-/// A solver's result.
+/// A solver's result; `D` is the problem's design record ([`SmoothProblem::Design`]).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Outcome {
+pub struct Outcome<D = Evaluation> {
     /// The best design found.
-    pub best: Evaluation,
+    pub best: D,
     /// Iterations used.
     pub iterations: usize,
     /// Designs evaluated.
@@ -98,7 +101,7 @@ pub struct Outcome {
     pub history: Vec<(usize, f64, f64, f64)>,
 }
 
-impl Outcome {
+impl<D> Outcome<D> {
     /// True when the solver met its convergence test.
     pub fn converged(&self) -> bool {
         self.termination.converged()
@@ -118,18 +121,18 @@ impl Progress for NoProgress {
     fn tick(&mut self, _: usize, _: f64) {}
 }
 
-/// A minimiser of an [`Evaluator`]'s problem.
-pub trait Solver {
+/// A minimiser of a [`SmoothProblem`].
+pub trait Solver<P: SmoothProblem> {
     /// Name as written in a study (`sqp`, `nelder-mead` …).
     fn name(&self) -> &'static str;
 
-    /// Minimise from physical start point `start`, reporting iterations to `observer`.
-    /// `Err` only when no result can be had at all (a singular start); a solver that stops
-    /// short says so in [`Outcome::termination`] and still returns its best point.
+    /// Minimise from the evaluated design `start`, reporting iterations to `observer`.
+    /// `Err` only when no result can be had at all; a solver that stops short says so in
+    /// [`Outcome::termination`] and still returns its best point.
     fn minimise(
         &self,
-        problem: &Evaluator,
-        start: &[f64],
+        problem: &P,
+        start: &P::Design,
         observer: &mut dyn Progress,
-    ) -> Result<Outcome, OptimiseError>;
+    ) -> Result<Outcome<P::Design>, OptimiseError>;
 }

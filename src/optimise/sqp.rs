@@ -20,29 +20,29 @@
 //! solution (a status other than solved, counted apart from rejected steps); subproblem
 //! failed, ending the run at once, when clarabel's settings or solver cannot be built.
 //!
-//! Neighbours: values from [`super::evaluate`], gradients from [`super::sensitivity`]; the
-//! merit is shared with [`super::derivative_free`].
+//! Neighbours: the problem is any [`SmoothProblem`] (the FRF one in [`super::frf_problem`]);
+//! the merit is shared with [`super::derivative_free`].
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
 };
 
-use super::evaluate::{Evaluation, Evaluator};
-use super::sensitivity::gradients;
+use super::smooth::{Linearisation, SmoothProblem};
 use super::solver::{Criterion, Outcome, Progress, Solver, Termination};
 use super::OptimiseError;
 
 /// Penalty weight on normalised constraint violation in the merit function and the LP.
 pub const PENALTY: f64 = 10.0;
 
-/// Exact-penalty merit of an evaluation, with the objective scaled by `f0`.
-pub fn merit(e: &Evaluation, f0: f64) -> f64 {
-    e.objective.value / f0
+/// Exact-penalty merit of a design, with the objective scaled by `f0`.
+pub fn merit<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64) -> f64 {
+    problem.objective(d) / f0
         + PENALTY
-            * e.constraints
+            * problem
+                .constraints(d)
                 .iter()
-                .map(|c| c.normalised.max(0.0))
+                .map(|c| c.max(0.0))
                 .sum::<f64>()
 }
 
@@ -61,16 +61,10 @@ enum Subproblem {
     Failed(String),
 }
 
-fn solve_lp(
-    e: &Evaluation,
-    u: &[f64],
-    f0: f64,
-    delta: f64,
-    ev: &Evaluator,
-) -> Result<Subproblem, OptimiseError> {
-    let g = gradients(ev, e)?;
+/// The LP of the module docs at `u` from the linearisation `lin`, objective scaled by `f0`.
+fn solve_lp(lin: &Linearisation, u: &[f64], f0: f64, delta: f64) -> Subproblem {
     let n = u.len();
-    let mc = e.constraints.len();
+    let mc = lin.constraints.len();
     let nz = n + 1 + mc;
     let (mut rows, mut cols, mut vals, mut b) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut row = 0;
@@ -86,47 +80,21 @@ fn solve_lp(
             vals.push(v);
         }
     };
-    for (k, p) in e
-        .objective
-        .points
-        .iter()
-        .enumerate()
-        .take(g.objective.len())
-    {
-        for j in 0..n {
-            push(
-                row,
-                j,
-                g.objective[k][j] / f0,
-                &mut rows,
-                &mut cols,
-                &mut vals,
-            );
+    for (value, grad) in &lin.objective {
+        for (j, &g) in grad.iter().enumerate().take(n) {
+            push(row, j, g / f0, &mut rows, &mut cols, &mut vals);
         }
         push(row, n, -1.0, &mut rows, &mut cols, &mut vals);
-        // RMS has one linearisation for the value, not per quadrature point.
-        let value = if g.objective.len() == 1 {
-            e.objective.value
-        } else {
-            p.1
-        };
         b.push(-value / f0);
         row += 1;
     }
-    for (i, (cv, gi)) in e.constraints.iter().zip(&g.constraints).enumerate() {
-        let values: Vec<f64> = match &cv.response {
-            Some(r) => {
-                let limit = cv.value / (cv.normalised + 1.0);
-                r.points.iter().map(|p| p.1 / limit - 1.0).collect()
-            }
-            None => vec![cv.normalised],
-        };
-        for (k, grad) in gi.iter().enumerate() {
+    for (i, points) in lin.constraints.iter().enumerate() {
+        for (value, grad) in points {
             for (j, &g) in grad.iter().enumerate().take(n) {
                 push(row, j, g, &mut rows, &mut cols, &mut vals);
             }
             push(row, n + 1 + i, -1.0, &mut rows, &mut cols, &mut vals);
-            b.push(-values.get(k).copied().unwrap_or(cv.normalised));
+            b.push(-value);
             row += 1;
         }
         push(row, n + 1 + i, -1.0, &mut rows, &mut cols, &mut vals);
@@ -147,7 +115,7 @@ fn solve_lp(
     for qi in q.iter_mut().skip(n + 1) {
         *qi = PENALTY;
     }
-    Ok(solve_linear_program(&a, &b, &q, n))
+    solve_linear_program(&a, &b, &q, n)
 }
 
 /// Solve min qᵀz s.t. A z ≤ b with clarabel (A z + s = b, s ≥ 0); z = (du, t, slacks), `n`
@@ -186,42 +154,48 @@ pub struct Slp {
     pub max_iterations: usize,
 }
 
-impl Solver for Slp {
+impl<P: SmoothProblem> Solver<P> for Slp {
     fn name(&self) -> &'static str {
         "sqp"
     }
 
     fn minimise(
         &self,
-        ev: &Evaluator,
-        x0: &[f64],
+        problem: &P,
+        start: &P::Design,
         progress: &mut dyn Progress,
-    ) -> Result<Outcome, OptimiseError> {
-        minimise(ev, x0, self.tolerance, self.max_iterations, progress)
+    ) -> Result<Outcome<P::Design>, OptimiseError> {
+        minimise(
+            problem,
+            start,
+            self.tolerance,
+            self.max_iterations,
+            progress,
+        )
     }
 }
 
-/// Run the SLP from physical start `x0`.
-pub fn minimise(
-    ev: &Evaluator,
-    x0: &[f64],
+/// Run the SLP from the evaluated design `start` (counted as the first evaluation).
+pub fn minimise<P: SmoothProblem>(
+    problem: &P,
+    start: &P::Design,
     tolerance: f64,
     max_iterations: usize,
     progress: &mut dyn Progress,
-) -> Result<Outcome, OptimiseError> {
-    let space = &ev.space;
-    let mut u = space.to_unit(x0);
-    let mut e = ev.evaluate(x0)?;
-    let f0 = e.objective.value.abs().max(f64::MIN_POSITIVE);
+) -> Result<Outcome<P::Design>, OptimiseError> {
+    let mut u = problem.position(start);
+    let mut e = start.clone();
+    let f0 = problem.objective(&e).abs().max(f64::MIN_POSITIVE);
     let mut delta: f64 = 0.25;
     let mut evaluations = 1;
-    let mut history = vec![(0, e.objective.value, e.violation(), delta)];
+    let mut history = vec![(0, problem.objective(&e), problem.violation(&e), delta)];
     let mut termination = Termination::IterationLimit;
     let mut iterations = 0;
     for it in 1..=max_iterations {
         iterations = it;
-        progress.tick(it, e.objective.value);
-        let lp = match solve_lp(&e, &u, f0, delta, ev)? {
+        progress.tick(it, problem.objective(&e));
+        let lin = problem.linearise(&e)?;
+        let lp = match solve_lp(&lin, &u, f0, delta) {
             Subproblem::Solved(lp) => lp,
             Subproblem::Failed(message) => {
                 termination = Termination::SubproblemFailed { message };
@@ -241,7 +215,7 @@ pub fn minimise(
                 continue;
             }
         };
-        let here = merit(&e, f0);
+        let here = merit(problem, &e, f0);
         let predicted = here - lp.model_merit;
         if predicted <= 1e-3 * tolerance {
             termination = Termination::Converged {
@@ -254,9 +228,9 @@ pub fn minimise(
             .zip(&lp.du)
             .map(|(a, d)| (a + d).clamp(0.0, 1.0))
             .collect();
-        let en = ev.evaluate(&space.to_physical(&un))?;
+        let en = problem.evaluate_unit(&un)?;
         evaluations += 1;
-        let actual = here - merit(&en, f0);
+        let actual = here - merit(problem, &en, f0);
         let step = lp.du.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
         if actual >= 0.1 * predicted {
             u = un;
@@ -267,7 +241,7 @@ pub fn minimise(
         } else {
             delta *= 0.3;
         }
-        history.push((it, e.objective.value, e.violation(), delta));
+        history.push((it, problem.objective(&e), problem.violation(&e), delta));
         if delta < tolerance {
             termination = Termination::Converged {
                 criterion: Criterion::TrustRadius,

@@ -59,15 +59,15 @@ pub fn best_of(evals: &[Evaluation]) -> Option<&Evaluation> {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Grid;
 
-impl Solver for Grid {
+impl<'a> Solver<Evaluator<'a>> for Grid {
     fn name(&self) -> &'static str {
         "grid"
     }
 
     fn minimise(
         &self,
-        ev: &Evaluator,
-        _: &[f64],
+        ev: &Evaluator<'a>,
+        _: &Evaluation,
         _: &mut dyn Progress,
     ) -> Result<Outcome, OptimiseError> {
         grid(ev)
