@@ -1,0 +1,462 @@
+//! Powertrain mount layout as a [`SmoothProblem`] (issue 13 item 5): variables are mount rates
+//! (log scale) and position coordinates (linear) with symmetry links; the objective is to
+//! maximise the least KED of the named modes in a frame (the TRA frame for decoupling about the
+//! torque-roll axis); constraints keep the mode each direction dominates inside its band, every
+//! mode below a ceiling (Engles' 0.7 × idle) and the static sag under the weight within a limit.
+//!
+//! Gradients are analytic: for mass-normalised φ and constant M,
+//! dλ_i = φ_iᵀ ∂K φ_i and dφ_i = Σ_{k≠i} φ_k (φ_kᵀ ∂K φ_i)/(λ_i − λ_k) (the modal expansion is
+//! exact: all six modes are at hand); the KED share ψ_d (M′ψ)_d is differentiated through
+//! ψ = Gᵀφ; the sag through dq = −K⁻¹ ∂K q. `tests/powertrain_optimise.rs` checks each against
+//! a central difference.
+//!
+//! A mode is "the mode direction d dominates" by largest KED in d; where two modes trade that
+//! role the objective has a kink, which the SLP's trust region handles as it does the FRF
+//! problem's moving peaks.
+//!
+//! Neighbours: uses `analysis::powertrain`, `model::spatial`, `linalg`, `optimise::smooth`,
+//! `optimise::sqp`; used by `study::powertrain` and `commands::powertrain`.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use rayon::prelude::*;
+
+use super::smooth::{Linearisation, SmoothProblem};
+use super::solver::{NoProgress, Outcome, Solver};
+use super::sqp::Slp;
+use super::OptimiseError;
+use crate::linalg::generalised_symmetric_eigen;
+use crate::model::spatial::{Direction, SpatialSystem};
+
+/// What a layout variable sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Knob {
+    /// The principal rate along axis 0, 1, 2 (u, v, w) of every linked mount; log scale.
+    Rate(usize),
+    /// Global coordinate 0, 1, 2 (x, y, z) of every linked mount's position; linear.
+    Position(usize),
+}
+
+/// One variable with its symmetry links.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LayoutVariable {
+    /// Name for tables.
+    pub name: String,
+    /// What it sets.
+    pub knob: Knob,
+    /// (mount index, sign): a position link of sign −1 mirrors (y of the right-hand mount).
+    pub mounts: Vec<(usize, f64)>,
+    /// Lower bound.
+    pub low: f64,
+    /// Upper bound.
+    pub high: f64,
+}
+
+impl LayoutVariable {
+    fn value(&self, u: f64) -> f64 {
+        match self.knob {
+            Knob::Rate(_) => self.low * (self.high / self.low).powf(u),
+            Knob::Position(_) => self.low + (self.high - self.low) * u,
+        }
+    }
+
+    fn unit(&self, v: f64) -> f64 {
+        let u = match self.knob {
+            Knob::Rate(_) => (v / self.low).ln() / (self.high / self.low).ln(),
+            Knob::Position(_) => (v - self.low) / (self.high - self.low),
+        };
+        u.clamp(0.0, 1.0)
+    }
+
+    /// The variable's value in `system` (its first linked mount).
+    pub fn read(&self, system: &SpatialSystem) -> f64 {
+        let (m, sign) = self.mounts[0];
+        match self.knob {
+            Knob::Rate(a) => system.mounts[m].rates[a],
+            Knob::Position(c) => sign * system.mounts[m].position[c],
+        }
+    }
+
+    fn write(&self, system: &mut SpatialSystem, v: f64) {
+        for &(m, sign) in &self.mounts {
+            match self.knob {
+                Knob::Rate(a) => system.mounts[m].rates[a] = v,
+                Knob::Position(c) => system.mounts[m].position[c] = sign * v,
+            }
+        }
+    }
+}
+
+/// A band for the mode a direction dominates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModeBand {
+    /// The dominant direction.
+    pub direction: Direction,
+    /// Lower edge, Hz.
+    pub low_hz: f64,
+    /// Upper edge, Hz.
+    pub high_hz: f64,
+}
+
+/// The layout problem.
+#[derive(Clone, Debug)]
+pub struct LayoutProblem {
+    /// The as-built system (body 0 on mounts to ground).
+    pub base: SpatialSystem,
+    /// Variables.
+    pub variables: Vec<LayoutVariable>,
+    /// Axes (columns) in which the KED is read: the TRA frame or the identity.
+    pub frame: Matrix3<f64>,
+    /// Directions whose modes' KED the objective raises (the least of them).
+    pub targets: Vec<Direction>,
+    /// Frequency bands.
+    pub bands: Vec<ModeBand>,
+    /// Every mode below this, Hz (Engles' 0.7 × idle firing frequency).
+    pub ceiling_hz: Option<f64>,
+    /// Weight at the c.g. (force vector) and the largest sag |δz| allowed.
+    pub sag: Option<(Vector3<f64>, f64)>,
+}
+
+/// One evaluated layout.
+#[derive(Clone, Debug)]
+pub struct LayoutDesign {
+    /// Unit-cube point.
+    pub u: Vec<f64>,
+    /// The system it describes.
+    pub system: SpatialSystem,
+    /// ω², ascending.
+    pub eigenvalues: Vec<f64>,
+    /// Mass-normalised shapes, one per column.
+    pub shapes: DMatrix<f64>,
+    /// KED per mode in the problem's frame.
+    pub ked: Vec<[f64; 6]>,
+    /// Static deflection under the weight (zero without a sag constraint).
+    pub deflection: DVector<f64>,
+}
+
+impl LayoutDesign {
+    /// Frequencies, Hz.
+    pub fn frequencies_hz(&self) -> Vec<f64> {
+        self.eigenvalues.iter().map(|l| hz(*l)).collect()
+    }
+
+    /// The mode direction `d` dominates most (largest KED in d).
+    pub fn mode_of(&self, d: Direction) -> usize {
+        let i = d.index();
+        (0..self.ked.len()).fold(0, |b, k| if self.ked[k][i] > self.ked[b][i] { k } else { b })
+    }
+}
+
+fn hz(lambda: f64) -> f64 {
+    lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
+}
+
+fn frame_matrix(frame: &Matrix3<f64>) -> DMatrix<f64> {
+    let e = DMatrix::from_column_slice(3, 3, frame.as_slice());
+    let mut g = DMatrix::zeros(6, 6);
+    g.view_mut((0, 0), (3, 3)).copy_from(&e);
+    g.view_mut((3, 3), (3, 3)).copy_from(&e);
+    g
+}
+
+impl LayoutProblem {
+    /// The unit-cube point of the as-built layout.
+    pub fn as_built(&self) -> Vec<f64> {
+        self.variables.iter().map(|v| v.unit(v.read(&self.base))).collect()
+    }
+
+    /// The system at `u`.
+    pub fn system_at(&self, u: &[f64]) -> SpatialSystem {
+        let mut s = self.base.clone();
+        for (v, &x) in self.variables.iter().zip(u) {
+            v.write(&mut s, v.value(x));
+        }
+        s
+    }
+
+    /// ∂K/∂u_j for every variable.
+    fn stiffness_derivatives(&self, system: &SpatialSystem, u: &[f64]) -> Vec<DMatrix<f64>> {
+        self.variables
+            .iter()
+            .zip(u)
+            .map(|(v, &x)| {
+                let mut dk = DMatrix::zeros(6, 6);
+                for &(m, sign) in &v.mounts {
+                    let mount = &system.mounts[m];
+                    let t = system.mount_deflection_map(mount);
+                    let r = mount.orientation.0;
+                    let kg = |k: Matrix3<f64>| DMatrix::from_column_slice(3, 3, k.as_slice());
+                    match v.knob {
+                        Knob::Rate(a) => {
+                            let axis = r.column(a).into_owned();
+                            let de = kg(axis * axis.transpose());
+                            let dk_du = v.value(x) * (v.high / v.low).ln();
+                            dk += t.transpose() * de * &t * dk_du;
+                        }
+                        Knob::Position(c) => {
+                            let mut e = Vector3::zeros();
+                            e[c] = 1.0;
+                            // ∂T/∂r_c = [0, −[e_c]×].
+                            let mut dt = DMatrix::zeros(3, 6);
+                            let skew = Matrix3::new(0.0, -e.z, e.y, e.z, 0.0, -e.x, -e.y, e.x, 0.0);
+                            dt.view_mut((0, 3), (3, 3)).copy_from(&kg(-skew));
+                            let k = kg(mount.stiffness());
+                            let d = dt.transpose() * &k * &t + t.transpose() * &k * &dt;
+                            dk += d * (sign * (v.high - v.low));
+                        }
+                    }
+                }
+                dk
+            })
+            .collect()
+    }
+
+    fn constraint_values(&self, d: &LayoutDesign) -> Vec<Vec<f64>> {
+        let f = d.frequencies_hz();
+        let mut out = Vec::new();
+        for b in &self.bands {
+            let k = d.mode_of(b.direction);
+            out.push(vec![b.low_hz / f[k] - 1.0]);
+            out.push(vec![f[k] / b.high_hz - 1.0]);
+        }
+        if let Some(c) = self.ceiling_hz {
+            out.push(f.iter().map(|x| x / c - 1.0).collect());
+        }
+        if let Some((_, limit)) = self.sag {
+            out.push(vec![d.deflection[2].abs() / limit - 1.0]);
+        }
+        out
+    }
+}
+
+impl SmoothProblem for LayoutProblem {
+    type Design = LayoutDesign;
+
+    fn dimension(&self) -> usize {
+        self.variables.len()
+    }
+
+    fn evaluate_unit(&self, u: &[f64]) -> Result<LayoutDesign, OptimiseError> {
+        let system = self.system_at(u);
+        let model = system.assemble();
+        let fail = |w: &str| OptimiseError::Solver(format!("powertrain layout: {w}"));
+        let eig = generalised_symmetric_eigen(&model.stiffness, &model.mass)
+            .ok_or_else(|| fail("the mass matrix is not positive definite"))?;
+        let g = frame_matrix(&self.frame);
+        let mass_f = g.transpose() * &model.mass * &g;
+        let ked = (0..6)
+            .map(|k| {
+                let psi = g.transpose() * eig.vectors.column(k);
+                let m_psi = &mass_f * &psi;
+                let mut e = [0.0; 6];
+                for i in 0..6 {
+                    e[i] = psi[i] * m_psi[i];
+                }
+                e
+            })
+            .collect();
+        let deflection = match &self.sag {
+            Some((w, _)) => {
+                let f = DVector::from_vec(vec![w.x, w.y, w.z, 0.0, 0.0, 0.0]);
+                model
+                    .stiffness
+                    .clone()
+                    .cholesky()
+                    .ok_or_else(|| fail("a mount set leaves a rigid-body mode free"))?
+                    .solve(&f)
+            }
+            None => DVector::zeros(6),
+        };
+        Ok(LayoutDesign {
+            u: u.to_vec(),
+            system,
+            eigenvalues: eig.values.iter().copied().collect(),
+            shapes: eig.vectors,
+            ked,
+            deflection,
+        })
+    }
+
+    fn position(&self, d: &LayoutDesign) -> Vec<f64> {
+        d.u.clone()
+    }
+
+    fn objective(&self, d: &LayoutDesign) -> f64 {
+        self.targets
+            .iter()
+            .map(|&t| -d.ked[d.mode_of(t)][t.index()])
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    fn constraints(&self, d: &LayoutDesign) -> Vec<f64> {
+        self.constraint_values(d)
+            .iter()
+            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            .collect()
+    }
+
+    fn linearise(&self, d: &LayoutDesign) -> Result<Linearisation, OptimiseError> {
+        let dks = self.stiffness_derivatives(&d.system, &d.u);
+        let sens = Sensitivities::new(self, d, &dks);
+        let mut objective = Vec::new();
+        for &t in &self.targets {
+            let k = d.mode_of(t);
+            objective.push((-d.ked[k][t.index()], sens.ked[k][t.index()].iter().map(|g| -g).collect()));
+        }
+        let values = self.constraint_values(d);
+        let f = d.frequencies_hz();
+        let mut constraints = Vec::new();
+        let mut c = 0;
+        for b in &self.bands {
+            let k = d.mode_of(b.direction);
+            let lo: Vec<f64> = sens.frequency[k].iter().map(|df| -b.low_hz / (f[k] * f[k]) * df).collect();
+            let hi: Vec<f64> = sens.frequency[k].iter().map(|df| df / b.high_hz).collect();
+            constraints.push(vec![(values[c][0], lo)]);
+            constraints.push(vec![(values[c + 1][0], hi)]);
+            c += 2;
+        }
+        if let Some(ceiling) = self.ceiling_hz {
+            let points = (0..6)
+                .map(|k| (values[c][k], sens.frequency[k].iter().map(|df| df / ceiling).collect()))
+                .collect();
+            constraints.push(points);
+            c += 1;
+        }
+        if let Some((_, limit)) = self.sag {
+            let sign = d.deflection[2].signum();
+            constraints.push(vec![(values[c][0], sens.sag.iter().map(|s| sign * s / limit).collect())]);
+        }
+        Ok(Linearisation { objective, constraints })
+    }
+}
+
+/// Analytic derivatives of frequencies, KED and sag with respect to the unit-cube variables.
+pub struct Sensitivities {
+    /// df_k/du_j, Hz.
+    pub frequency: Vec<Vec<f64>>,
+    /// dKED_k,i/du_j, per mode k, direction i, variable j.
+    pub ked: Vec<[Vec<f64>; 6]>,
+    /// dδ_z/du_j of the static deflection.
+    pub sag: Vec<f64>,
+}
+
+impl Sensitivities {
+    /// From the ∂K/∂u_j of `dks` (M does not depend on the layout).
+    pub fn new(problem: &LayoutProblem, d: &LayoutDesign, dks: &[DMatrix<f64>]) -> Sensitivities {
+        let n = dks.len();
+        let phi = &d.shapes;
+        let lam = &d.eigenvalues;
+        let model = d.system.assemble();
+        let g = frame_matrix(&problem.frame);
+        let mass_f = g.transpose() * &model.mass * &g;
+        let mut frequency = vec![vec![0.0; n]; 6];
+        let mut ked: Vec<[Vec<f64>; 6]> = (0..6).map(|_| std::array::from_fn(|_| vec![0.0; n])).collect();
+        let chol = model.stiffness.clone().cholesky();
+        let mut sag = vec![0.0; n];
+        for (j, dk) in dks.iter().enumerate() {
+            // Modal coordinates of ∂K: P = Φᵀ ∂K Φ.
+            let p = phi.transpose() * dk * phi;
+            for k in 0..6 {
+                frequency[k][j] = p[(k, k)] / (4.0 * std::f64::consts::PI * lam[k].max(f64::MIN_POSITIVE).sqrt());
+                let mut dphi = DVector::zeros(6);
+                let scale = lam.iter().fold(f64::MIN_POSITIVE, |a, l| a.max(l.abs()));
+                for i in 0..6 {
+                    // A repeated eigenvalue has no unique shape derivative; its pair is skipped.
+                    if i != k && (lam[k] - lam[i]).abs() > 1e-12 * scale {
+                        dphi += phi.column(i) * (p[(i, k)] / (lam[k] - lam[i]));
+                    }
+                }
+                let psi = g.transpose() * phi.column(k);
+                let dpsi = g.transpose() * dphi;
+                let (m_psi, m_dpsi) = (&mass_f * &psi, &mass_f * &dpsi);
+                for i in 0..6 {
+                    ked[k][i][j] = dpsi[i] * m_psi[i] + psi[i] * m_dpsi[i];
+                }
+            }
+            if let Some(c) = &chol {
+                sag[j] = -c.solve(&(dk * &d.deflection))[2];
+            }
+        }
+        Sensitivities { frequency, ked, sag }
+    }
+}
+
+/// Every start's result and the best.
+#[derive(Clone, Debug)]
+pub struct LayoutOutcome {
+    /// The as-built design.
+    pub as_built: LayoutDesign,
+    /// Best design any start reached (feasible first, then lowest objective) — never worse than
+    /// the as-built design, which is start 0.
+    pub best: LayoutDesign,
+    /// Per start: (objective, violation, termination text, evaluations).
+    pub starts: Vec<(f64, f64, String, usize)>,
+}
+
+/// Radical inverse of `k` in base `b` (Halton).
+fn radical_inverse(mut k: usize, b: usize) -> f64 {
+    let (mut x, mut f) = (0.0, 1.0 / b as f64);
+    while k > 0 {
+        x += f * (k % b) as f64;
+        k /= b;
+        f /= b as f64;
+    }
+    x
+}
+
+const PRIMES: [usize; 32] = [
+    2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89,
+    97, 101, 103, 107, 109, 113, 127, 131,
+];
+
+/// Deterministic starts: the as-built point, then Halton points (bases the first primes;
+/// more than 32 variables fall back to base 2 shifted by the index).
+pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
+    let n = problem.dimension();
+    let mut out = vec![problem.as_built()];
+    for k in 1..count {
+        out.push(
+            (0..n)
+                .map(|i| {
+                    let b = PRIMES.get(i).copied().unwrap_or(2);
+                    (radical_inverse(k, b) + if i >= PRIMES.len() { i as f64 * 0.618 } else { 0.0 }).fract()
+                })
+                .collect(),
+        );
+    }
+    out
+}
+
+fn better(problem: &LayoutProblem, a: &LayoutDesign, b: &LayoutDesign) -> bool {
+    match (problem.feasible(a), problem.feasible(b)) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => problem.objective(a) < problem.objective(b),
+        (false, false) => problem.violation(a) < problem.violation(b),
+    }
+}
+
+/// SLP from every start, in parallel; the best design any start reached.
+pub fn optimise_layout(problem: &LayoutProblem, count: usize, slp: &Slp) -> Result<LayoutOutcome, OptimiseError> {
+    let as_built = problem.evaluate_unit(&problem.as_built())?;
+    let runs: Vec<Result<Outcome<LayoutDesign>, OptimiseError>> = starts(problem, count.max(1))
+        .par_iter()
+        .map(|u| {
+            let start = problem.evaluate_unit(u)?;
+            slp.minimise(problem, &start, &mut NoProgress)
+        })
+        .collect();
+    let mut best = as_built.clone();
+    let mut summary = Vec::new();
+    for r in runs {
+        match r {
+            Ok(o) => {
+                summary.push((problem.objective(&o.best), problem.violation(&o.best), o.termination.to_string(), o.evaluations));
+                if better(problem, &o.best, &best) {
+                    best = o.best;
+                }
+            }
+            Err(e) => summary.push((f64::NAN, f64::NAN, format!("failed: {e}"), 0)),
+        }
+    }
+    Ok(LayoutOutcome { as_built, best, starts: summary })
+}
