@@ -18,7 +18,13 @@ fn shipped() -> PowertrainStudy {
 }
 
 fn var(name: &str, knob: Knob, mounts: &[(usize, f64)], low: f64, high: f64) -> LayoutVariable {
-    LayoutVariable { name: name.into(), knob, mounts: mounts.to_vec(), low, high }
+    LayoutVariable {
+        name: name.into(),
+        knob,
+        mounts: mounts.to_vec(),
+        low,
+        high,
+    }
 }
 
 /// Front pair linked (y mirrored), rear alone: 4 rates, 4 positions.
@@ -40,9 +46,20 @@ fn problem(s: &PowertrainStudy) -> LayoutProblem {
         ],
         frame: tra.frame,
         targets: vec![Direction::Roll],
-        bands: vec![ModeBand { direction: Direction::Z, low_hz: 6.0, high_hz: 11.0 }],
+        bands: vec![ModeBand {
+            direction: Direction::Z,
+            low_hz: 6.0,
+            high_hz: 11.0,
+        }],
         ceiling_hz: Some(0.7 * s.idle_firing_hz()),
-        sag: Some((Vector3::new(0.0, 0.0, -s.system.bodies[0].mass * s.units.standard_gravity()), 0.25)),
+        sag: Some((
+            Vector3::new(
+                0.0,
+                0.0,
+                -s.system.bodies[0].mass * s.units.standard_gravity(),
+            ),
+            0.25,
+        )),
     }
 }
 
@@ -61,14 +78,25 @@ fn analytic_gradients_match_central_differences() {
         let (a, b) = (p.evaluate_unit(&up).unwrap(), p.evaluate_unit(&dn).unwrap());
         let fd_obj = (p.objective(&a) - p.objective(&b)) / (2.0 * h);
         let an = lin.objective[0].1[j];
-        assert!((an - fd_obj).abs() < 1e-5 * (1.0 + fd_obj.abs()), "objective ∂/∂u{j}: {an} vs {fd_obj}");
+        assert!(
+            (an - fd_obj).abs() < 1e-5 * (1.0 + fd_obj.abs()),
+            "objective ∂/∂u{j}: {an} vs {fd_obj}"
+        );
         let (ca, cb) = (p.constraints(&a), p.constraints(&b));
         for (i, c) in lin.constraints.iter().enumerate() {
             // The constraint's value is its largest point: compare that point's gradient.
-            let top = c.iter().enumerate().max_by(|x, y| x.1 .0.total_cmp(&y.1 .0)).unwrap().0;
+            let top = c
+                .iter()
+                .enumerate()
+                .max_by(|x, y| x.1 .0.total_cmp(&y.1 .0))
+                .unwrap()
+                .0;
             let fd = (ca[i] - cb[i]) / (2.0 * h);
             let an = c[top].1[j];
-            assert!((an - fd).abs() < 1e-5 * (1.0 + fd.abs()), "constraint {i} ∂/∂u{j}: {an} vs {fd}");
+            assert!(
+                (an - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                "constraint {i} ∂/∂u{j}: {an} vs {fd}"
+            );
         }
     }
 }
@@ -77,16 +105,39 @@ fn analytic_gradients_match_central_differences() {
 fn the_optimiser_puts_an_elastic_axis_on_the_tra_and_the_roll_mode_about_it() {
     let s = shipped();
     let p = problem(&s);
-    let out = optimise_layout(&p, 16, &Slp { tolerance: 1e-6, max_iterations: 200 }).unwrap();
-    let roll = |d: &shake::optimise::powertrain::LayoutDesign| d.ked[d.mode_of(Direction::Roll)][Direction::Roll.index()];
+    let out = optimise_layout(
+        &p,
+        16,
+        &Slp {
+            tolerance: 1e-6,
+            max_iterations: 200,
+        },
+    )
+    .unwrap();
+    let roll = |d: &shake::optimise::powertrain::LayoutDesign| {
+        d.ked[d.mode_of(Direction::Roll)][Direction::Roll.index()]
+    };
     assert!(p.feasible(&out.best), "{:?}", p.constraints(&out.best));
-    assert!(roll(&out.best) >= 0.95, "roll KED about the TRA {}", roll(&out.best));
+    assert!(
+        roll(&out.best) >= 0.95,
+        "roll KED about the TRA {}",
+        roll(&out.best)
+    );
     assert!(roll(&out.best) >= roll(&out.as_built));
     let tra = torque_roll_axis(&out.best.system, &s.crankshaft_axis).unwrap();
     let angle = |sys: &shake::model::spatial::SpatialSystem| {
         let e = elastic_axes(sys, &sys.assemble()).unwrap();
-        e.axes.iter().map(|a| angle_between_deg(&a.direction, &tra.direction)).fold(90.0, f64::min)
+        e.axes
+            .iter()
+            .map(|a| angle_between_deg(&a.direction, &tra.direction))
+            .fold(90.0, f64::min)
     };
-    eprintln!("roll KED {} → {}, angle {} → {}", roll(&out.as_built), roll(&out.best), angle(&out.as_built.system), angle(&out.best.system));
+    eprintln!(
+        "roll KED {} → {}, angle {} → {}",
+        roll(&out.as_built),
+        roll(&out.best),
+        angle(&out.as_built.system),
+        angle(&out.best.system)
+    );
     assert!(angle(&out.best.system) < angle(&out.as_built.system));
 }

@@ -142,7 +142,13 @@ impl LayoutDesign {
     /// The mode direction `d` dominates most (largest KED in d).
     pub fn mode_of(&self, d: Direction) -> usize {
         let i = d.index();
-        (0..self.ked.len()).fold(0, |b, k| if self.ked[k][i] > self.ked[b][i] { k } else { b })
+        (0..self.ked.len()).fold(0, |b, k| {
+            if self.ked[k][i] > self.ked[b][i] {
+                k
+            } else {
+                b
+            }
+        })
     }
 }
 
@@ -161,7 +167,10 @@ fn frame_matrix(frame: &Matrix3<f64>) -> DMatrix<f64> {
 impl LayoutProblem {
     /// The unit-cube point of the as-built layout.
     pub fn as_built(&self) -> Vec<f64> {
-        self.variables.iter().map(|v| v.unit(v.read(&self.base))).collect()
+        self.variables
+            .iter()
+            .map(|v| v.unit(v.read(&self.base)))
+            .collect()
     }
 
     /// The system at `u`.
@@ -228,15 +237,14 @@ impl LayoutProblem {
     }
 }
 
-impl SmoothProblem for LayoutProblem {
-    type Design = LayoutDesign;
-
-    fn dimension(&self) -> usize {
-        self.variables.len()
-    }
-
-    fn evaluate_unit(&self, u: &[f64]) -> Result<LayoutDesign, OptimiseError> {
-        let system = self.system_at(u);
+impl LayoutProblem {
+    /// The design record of `system`, which sits at `u` (the as-built layout is evaluated
+    /// from the base itself, so its values are not round-tripped through the log scale).
+    pub fn evaluate_system(
+        &self,
+        system: SpatialSystem,
+        u: &[f64],
+    ) -> Result<LayoutDesign, OptimiseError> {
         let model = system.assemble();
         let fail = |w: &str| OptimiseError::Solver(format!("powertrain layout: {w}"));
         let eig = generalised_symmetric_eigen(&model.stiffness, &model.mass)
@@ -275,6 +283,18 @@ impl SmoothProblem for LayoutProblem {
             deflection,
         })
     }
+}
+
+impl SmoothProblem for LayoutProblem {
+    type Design = LayoutDesign;
+
+    fn dimension(&self) -> usize {
+        self.variables.len()
+    }
+
+    fn evaluate_unit(&self, u: &[f64]) -> Result<LayoutDesign, OptimiseError> {
+        self.evaluate_system(self.system_at(u), u)
+    }
 
     fn position(&self, d: &LayoutDesign) -> Vec<f64> {
         d.u.clone()
@@ -300,7 +320,10 @@ impl SmoothProblem for LayoutProblem {
         let mut objective = Vec::new();
         for &t in &self.targets {
             let k = d.mode_of(t);
-            objective.push((-d.ked[k][t.index()], sens.ked[k][t.index()].iter().map(|g| -g).collect()));
+            objective.push((
+                -d.ked[k][t.index()],
+                sens.ked[k][t.index()].iter().map(|g| -g).collect(),
+            ));
         }
         let values = self.constraint_values(d);
         let f = d.frequencies_hz();
@@ -308,7 +331,10 @@ impl SmoothProblem for LayoutProblem {
         let mut c = 0;
         for b in &self.bands {
             let k = d.mode_of(b.direction);
-            let lo: Vec<f64> = sens.frequency[k].iter().map(|df| -b.low_hz / (f[k] * f[k]) * df).collect();
+            let lo: Vec<f64> = sens.frequency[k]
+                .iter()
+                .map(|df| -b.low_hz / (f[k] * f[k]) * df)
+                .collect();
             let hi: Vec<f64> = sens.frequency[k].iter().map(|df| df / b.high_hz).collect();
             constraints.push(vec![(values[c][0], lo)]);
             constraints.push(vec![(values[c + 1][0], hi)]);
@@ -316,16 +342,27 @@ impl SmoothProblem for LayoutProblem {
         }
         if let Some(ceiling) = self.ceiling_hz {
             let points = (0..6)
-                .map(|k| (values[c][k], sens.frequency[k].iter().map(|df| df / ceiling).collect()))
+                .map(|k| {
+                    (
+                        values[c][k],
+                        sens.frequency[k].iter().map(|df| df / ceiling).collect(),
+                    )
+                })
                 .collect();
             constraints.push(points);
             c += 1;
         }
         if let Some((_, limit)) = self.sag {
             let sign = d.deflection[2].signum();
-            constraints.push(vec![(values[c][0], sens.sag.iter().map(|s| sign * s / limit).collect())]);
+            constraints.push(vec![(
+                values[c][0],
+                sens.sag.iter().map(|s| sign * s / limit).collect(),
+            )]);
         }
-        Ok(Linearisation { objective, constraints })
+        Ok(Linearisation {
+            objective,
+            constraints,
+        })
     }
 }
 
@@ -349,14 +386,17 @@ impl Sensitivities {
         let g = frame_matrix(&problem.frame);
         let mass_f = g.transpose() * &model.mass * &g;
         let mut frequency = vec![vec![0.0; n]; 6];
-        let mut ked: Vec<[Vec<f64>; 6]> = (0..6).map(|_| std::array::from_fn(|_| vec![0.0; n])).collect();
+        let mut ked: Vec<[Vec<f64>; 6]> = (0..6)
+            .map(|_| std::array::from_fn(|_| vec![0.0; n]))
+            .collect();
         let chol = model.stiffness.clone().cholesky();
         let mut sag = vec![0.0; n];
         for (j, dk) in dks.iter().enumerate() {
             // Modal coordinates of ∂K: P = Φᵀ ∂K Φ.
             let p = phi.transpose() * dk * phi;
             for k in 0..6 {
-                frequency[k][j] = p[(k, k)] / (4.0 * std::f64::consts::PI * lam[k].max(f64::MIN_POSITIVE).sqrt());
+                frequency[k][j] =
+                    p[(k, k)] / (4.0 * std::f64::consts::PI * lam[k].max(f64::MIN_POSITIVE).sqrt());
                 let mut dphi = DVector::zeros(6);
                 let scale = lam.iter().fold(f64::MIN_POSITIVE, |a, l| a.max(l.abs()));
                 for i in 0..6 {
@@ -376,7 +416,11 @@ impl Sensitivities {
                 sag[j] = -c.solve(&(dk * &d.deflection))[2];
             }
         }
-        Sensitivities { frequency, ked, sag }
+        Sensitivities {
+            frequency,
+            ked,
+            sag,
+        }
     }
 }
 
@@ -404,8 +448,8 @@ fn radical_inverse(mut k: usize, b: usize) -> f64 {
 }
 
 const PRIMES: [usize; 32] = [
-    2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89,
-    97, 101, 103, 107, 109, 113, 127, 131,
+    2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97,
+    101, 103, 107, 109, 113, 127, 131,
 ];
 
 /// Deterministic starts: the as-built point, then Halton points (bases the first primes;
@@ -418,7 +462,13 @@ pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
             (0..n)
                 .map(|i| {
                     let b = PRIMES.get(i).copied().unwrap_or(2);
-                    (radical_inverse(k, b) + if i >= PRIMES.len() { i as f64 * 0.618 } else { 0.0 }).fract()
+                    (radical_inverse(k, b)
+                        + if i >= PRIMES.len() {
+                            i as f64 * 0.618
+                        } else {
+                            0.0
+                        })
+                    .fract()
                 })
                 .collect(),
         );
@@ -436,8 +486,12 @@ fn better(problem: &LayoutProblem, a: &LayoutDesign, b: &LayoutDesign) -> bool {
 }
 
 /// SLP from every start, in parallel; the best design any start reached.
-pub fn optimise_layout(problem: &LayoutProblem, count: usize, slp: &Slp) -> Result<LayoutOutcome, OptimiseError> {
-    let as_built = problem.evaluate_unit(&problem.as_built())?;
+pub fn optimise_layout(
+    problem: &LayoutProblem,
+    count: usize,
+    slp: &Slp,
+) -> Result<LayoutOutcome, OptimiseError> {
+    let as_built = problem.evaluate_system(problem.base.clone(), &problem.as_built())?;
     let runs: Vec<Result<Outcome<LayoutDesign>, OptimiseError>> = starts(problem, count.max(1))
         .par_iter()
         .map(|u| {
@@ -450,7 +504,12 @@ pub fn optimise_layout(problem: &LayoutProblem, count: usize, slp: &Slp) -> Resu
     for r in runs {
         match r {
             Ok(o) => {
-                summary.push((problem.objective(&o.best), problem.violation(&o.best), o.termination.to_string(), o.evaluations));
+                summary.push((
+                    problem.objective(&o.best),
+                    problem.violation(&o.best),
+                    o.termination.to_string(),
+                    o.evaluations,
+                ));
                 if better(problem, &o.best, &best) {
                     best = o.best;
                 }
@@ -458,5 +517,9 @@ pub fn optimise_layout(problem: &LayoutProblem, count: usize, slp: &Slp) -> Resu
             Err(e) => summary.push((f64::NAN, f64::NAN, format!("failed: {e}"), 0)),
         }
     }
-    Ok(LayoutOutcome { as_built, best, starts: summary })
+    Ok(LayoutOutcome {
+        as_built,
+        best,
+        starts: summary,
+    })
 }

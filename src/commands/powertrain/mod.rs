@@ -5,6 +5,7 @@
 //! Run → typed result ([`run::PowertrainRun`]) → render ([`render`], [`plots`]); the renderers
 //! never call back into an analysis.
 
+mod layout;
 mod plots;
 mod render;
 mod run;
@@ -21,6 +22,9 @@ pub fn powertrain(study: &PowertrainStudy) -> Result<Artifacts, JobError> {
     let result = run(study)?;
     let mut artifacts = Artifacts::default();
     render::tables(study, &result, &mut artifacts);
+    if let (Some(l), Some(o)) = (&study.layout, &result.layout) {
+        layout::files(study, &l.problem, o, &mut artifacts);
+    }
     plots::figures(study, &result, &mut artifacts)?;
     artifacts.console = render::console(study, &result);
     Ok(artifacts)

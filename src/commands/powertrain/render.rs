@@ -360,8 +360,13 @@ fn report(
         ));
     }
     responses_section(study, run, &mut md);
-    md.heading("Optimisation");
-    md.para("Not run: this command analyses the layout as written. The before/after tables of a layout optimisation (issue 13 item 5) are not produced yet.");
+    match (&study.layout, &run.layout) {
+        (Some(l), Some(o)) => super::layout::section(study, &l.problem, o, &mut md),
+        _ => {
+            md.heading("Layout optimisation");
+            md.para("None: the study has no [layout] section.");
+        }
+    }
     md.finish()
 }
 

@@ -9,6 +9,8 @@ use crate::analysis::powertrain::{
 };
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialModel};
+use crate::optimise::powertrain::{optimise_layout, LayoutOutcome};
+use crate::optimise::sqp::Slp;
 use crate::study::powertrain::{Band, PowertrainStudy};
 
 use super::JobError;
@@ -75,6 +77,8 @@ pub struct PowertrainRun {
     pub placement: Vec<PlacementRow>,
     /// The z–pitch frequencies of the model restricted to the pitch plane, Hz.
     pub pitch_plane_hz: Vec<f64>,
+    /// The layout optimisation, when the study has `[layout]`.
+    pub layout: Option<LayoutOutcome>,
 }
 
 fn failed(what: &str) -> JobError {
@@ -130,7 +134,22 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
                 .collect()
         })
         .unwrap_or_default();
+    let layout = match &study.layout {
+        Some(l) => Some(
+            optimise_layout(
+                &l.problem,
+                l.starts,
+                &Slp {
+                    tolerance: 1e-6,
+                    max_iterations: 200,
+                },
+            )
+            .map_err(|e| failed(&e.to_string()))?,
+        ),
+        None => None,
+    };
     Ok(PowertrainRun {
+        layout,
         model,
         modes,
         ked_tra,

@@ -28,8 +28,11 @@
 //! assert!(err.starts_with("p.toml:9:"), "{err}");
 //! ```
 
+mod layout;
 mod schema;
 mod validate;
+
+pub use layout::Layout;
 
 use std::path::{Path, PathBuf};
 
@@ -116,6 +119,8 @@ pub struct PowertrainStudy {
     pub points: Vec<(String, Vector3<f64>)>,
     /// Placement rules and bands.
     pub placement: Placement,
+    /// The mount-layout optimisation (`[layout]`), if any.
+    pub layout: Option<Layout>,
 }
 
 impl PowertrainStudy {

@@ -22,6 +22,7 @@ pub struct PowertrainFile {
     pub placement: Option<PlacementSpec>,
     #[serde(default)]
     pub bands: Vec<BandSpec>,
+    pub layout: Option<Spanned<LayoutSpec>>,
 }
 
 /// A direction name as written.
@@ -151,4 +152,57 @@ pub struct BandSpec {
     pub band_hz: Spanned<Vec<f64>>,
     /// Least KED share in `mode`'s direction, 0–1.
     pub min_ked: Option<Spanned<f64>>,
+}
+
+/// Principal axis of a mount.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum AxisSpec {
+    U,
+    V,
+    W,
+}
+
+/// Global coordinate.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum CoordinateSpec {
+    X,
+    Y,
+    Z,
+}
+
+/// Frame the layout's KED is read in.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum FrameSpec {
+    Tra,
+    Cg,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayoutVariableSpec {
+    pub name: Spanned<String>,
+    pub mounts: Spanned<Vec<Spanned<String>>>,
+    pub rate: Option<Spanned<AxisSpec>>,
+    pub position: Option<Spanned<CoordinateSpec>>,
+    #[serde(default)]
+    pub mirrored: Vec<Spanned<String>>,
+    pub bounds: Spanned<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayoutSpec {
+    /// Directions whose modes' KED the optimiser raises (the least of them).
+    pub maximise_ked: Spanned<Vec<DirectionSpec>>,
+    pub frame: FrameSpec,
+    pub starts: Spanned<i64>,
+    /// Largest static sag under the weight.
+    pub max_sag: Option<Spanned<f64>>,
+    /// Keep every mode below idle_factor × idle (Engles).
+    #[serde(default)]
+    pub idle_rule: bool,
+    pub variables: Vec<LayoutVariableSpec>,
 }

@@ -35,7 +35,7 @@ struct Check<'a> {
     loc: &'a Locator<'a>,
 }
 
-fn direction(d: DirectionSpec) -> Direction {
+pub(super) fn direction(d: DirectionSpec) -> Direction {
     match d {
         DirectionSpec::X => Direction::X,
         DirectionSpec::Y => Direction::Y,
@@ -154,6 +154,25 @@ impl Check<'_> {
         };
         let points = self.points(file)?;
         let placement = self.placement(file)?;
+        let idle_firing_hz = firing_order * idle_rpm / 60.0;
+        let layout = match &file.layout {
+            Some(l) => Some(
+                super::layout::Context {
+                    loc: self.loc,
+                    system: &system,
+                    crankshaft: crankshaft_axis,
+                    placement: &placement,
+                    idle_firing_hz,
+                    weight: Vector3::new(
+                        0.0,
+                        0.0,
+                        -system.bodies[0].mass * units.standard_gravity(),
+                    ),
+                }
+                .layout(l)?,
+            ),
+            None => None,
+        };
         Ok(PowertrainStudy {
             path: self.loc.path.to_path_buf(),
             name: file.study.name.clone(),
@@ -169,6 +188,7 @@ impl Check<'_> {
             rpm,
             points,
             placement,
+            layout,
         })
     }
 

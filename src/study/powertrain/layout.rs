@@ -1,0 +1,272 @@
+//! The `[layout]` section: the mount-layout optimisation as an
+//! [`crate::optimise::powertrain::LayoutProblem`], every name resolved and bound checked.
+
+use std::collections::HashSet;
+
+use nalgebra::{Matrix3, Vector3};
+use toml::Spanned;
+
+use super::schema::{AxisSpec, CoordinateSpec, FrameSpec, LayoutSpec, LayoutVariableSpec};
+use super::Placement;
+use crate::analysis::powertrain::torque_roll_axis;
+use crate::model::spatial::SpatialSystem;
+use crate::optimise::powertrain::{Knob, LayoutProblem, LayoutVariable, ModeBand};
+use crate::study::{Locator, StudyError};
+
+type Result<T> = std::result::Result<T, StudyError>;
+
+/// Most layout variables and starts.
+const MAX_VARIABLES: usize = 64;
+const MAX_STARTS: i64 = 1024;
+
+/// The layout problem and its number of starts.
+#[derive(Clone, Debug)]
+pub struct Layout {
+    /// The problem.
+    pub problem: LayoutProblem,
+    /// SLP starts (the as-built layout is the first).
+    pub starts: usize,
+}
+
+/// What the section needs from the rest of the study.
+pub(super) struct Context<'a> {
+    pub loc: &'a Locator<'a>,
+    pub system: &'a SpatialSystem,
+    pub crankshaft: Vector3<f64>,
+    pub placement: &'a Placement,
+    pub idle_firing_hz: f64,
+    pub weight: Vector3<f64>,
+}
+
+impl Context<'_> {
+    fn err<T>(&self, at: std::ops::Range<usize>, key: &str, msg: impl Into<String>) -> Result<T> {
+        Err(self.loc.invalid(at, key, msg))
+    }
+
+    pub(super) fn layout(&self, spec: &Spanned<LayoutSpec>) -> Result<Layout> {
+        let l = spec.get_ref();
+        let targets: Vec<_> = l
+            .maximise_ked
+            .get_ref()
+            .iter()
+            .map(|d| super::validate::direction(*d))
+            .collect();
+        if targets.is_empty() {
+            return self.err(
+                l.maximise_ked.span(),
+                "layout.maximise_ked",
+                "expected at least one direction",
+            );
+        }
+        let n = *l.starts.get_ref();
+        if !(1..=MAX_STARTS).contains(&n) {
+            return self.err(
+                l.starts.span(),
+                "layout.starts",
+                format!("expected 1 to {MAX_STARTS} starts, found {n}"),
+            );
+        }
+        if l.variables.is_empty() || l.variables.len() > MAX_VARIABLES {
+            return self.err(
+                spec.span(),
+                "layout.variables",
+                format!(
+                    "expected 1 to {MAX_VARIABLES} [[layout.variables]], found {}",
+                    l.variables.len()
+                ),
+            );
+        }
+        let mut seen = HashSet::new();
+        let variables = l
+            .variables
+            .iter()
+            .enumerate()
+            .map(|(i, v)| self.variable(i, v, &mut seen))
+            .collect::<Result<Vec<_>>>()?;
+        let frame = match l.frame {
+            FrameSpec::Cg => Matrix3::identity(),
+            FrameSpec::Tra => torque_roll_axis(self.system, &self.crankshaft)
+                .map(|t| t.frame)
+                .unwrap_or_else(Matrix3::identity),
+        };
+        let sag = match &l.max_sag {
+            Some(s) => {
+                let x = *s.get_ref();
+                if !x.is_finite() || x <= 0.0 {
+                    return self.err(
+                        s.span(),
+                        "layout.max_sag",
+                        format!("expected a positive finite length, found {x}"),
+                    );
+                }
+                Some((self.weight, x))
+            }
+            None => None,
+        };
+        let bands = self
+            .placement
+            .bands
+            .iter()
+            .map(|b| ModeBand {
+                direction: b.mode,
+                low_hz: b.low_hz,
+                high_hz: b.high_hz,
+            })
+            .collect();
+        let ceiling_hz = l
+            .idle_rule
+            .then(|| self.placement.idle_factor * self.idle_firing_hz);
+        Ok(Layout {
+            problem: LayoutProblem {
+                base: self.system.clone(),
+                variables,
+                frame,
+                targets,
+                bands,
+                ceiling_hz,
+                sag,
+            },
+            starts: n as usize,
+        })
+    }
+
+    fn mount_index(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+        match self
+            .system
+            .mounts
+            .iter()
+            .position(|m| &m.name == name.get_ref())
+        {
+            Some(i) => Ok(i),
+            None => {
+                let names: Vec<String> = self
+                    .system
+                    .mounts
+                    .iter()
+                    .map(|m| format!("`{}`", m.name))
+                    .collect();
+                self.err(
+                    name.span(),
+                    key,
+                    format!(
+                        "unknown mount `{}`; the mounts are {}",
+                        name.get_ref(),
+                        names.join(", ")
+                    ),
+                )
+            }
+        }
+    }
+
+    fn variable(
+        &self,
+        i: usize,
+        v: &LayoutVariableSpec,
+        seen: &mut HashSet<String>,
+    ) -> Result<LayoutVariable> {
+        let key = |k: &str| format!("layout.variables[{i}].{k}");
+        if !seen.insert(v.name.get_ref().clone()) {
+            return self.err(
+                v.name.span(),
+                &key("name"),
+                format!("`{}` is defined twice", v.name.get_ref()),
+            );
+        }
+        let knob = match (&v.rate, &v.position) {
+            (Some(a), None) => Knob::Rate(match a.get_ref() {
+                AxisSpec::U => 0,
+                AxisSpec::V => 1,
+                AxisSpec::W => 2,
+            }),
+            (None, Some(c)) => Knob::Position(match c.get_ref() {
+                CoordinateSpec::X => 0,
+                CoordinateSpec::Y => 1,
+                CoordinateSpec::Z => 2,
+            }),
+            _ => {
+                return self.err(
+                    v.name.span(),
+                    &key("rate"),
+                    "give `rate` (u, v or w) or `position` (x, y or z): one of them",
+                )
+            }
+        };
+        if v.mounts.get_ref().is_empty() {
+            return self.err(
+                v.mounts.span(),
+                &key("mounts"),
+                "expected at least one mount",
+            );
+        }
+        let mut mounts = Vec::new();
+        for m in v.mounts.get_ref() {
+            let idx = self.mount_index(m, &key("mounts"))?;
+            let sign = if v.mirrored.iter().any(|r| r.get_ref() == m.get_ref()) {
+                -1.0
+            } else {
+                1.0
+            };
+            mounts.push((idx, sign));
+        }
+        for r in &v.mirrored {
+            if !v
+                .mounts
+                .get_ref()
+                .iter()
+                .any(|m| m.get_ref() == r.get_ref())
+            {
+                return self.err(
+                    r.span(),
+                    &key("mirrored"),
+                    format!("`{}` is not among this variable's mounts", r.get_ref()),
+                );
+            }
+            if matches!(knob, Knob::Rate(_)) {
+                return self.err(
+                    r.span(),
+                    &key("mirrored"),
+                    "a rate has no mirror: `mirrored` is for positions",
+                );
+            }
+        }
+        let b = v.bounds.get_ref();
+        let ok = b.len() == 2
+            && b.iter().all(|x| x.is_finite())
+            && b[0] < b[1]
+            && (matches!(knob, Knob::Position(_)) || b[0] > 0.0);
+        if !ok {
+            return self.err(
+                v.bounds.span(),
+                &key("bounds"),
+                format!(
+                    "expected [low, high] with low < high (and low > 0 for a rate), found {b:?}"
+                ),
+            );
+        }
+        let var = LayoutVariable {
+            name: v.name.get_ref().clone(),
+            knob,
+            mounts,
+            low: b[0],
+            high: b[1],
+        };
+        let now = var.read(self.system);
+        for &(m, sign) in &var.mounts {
+            let other = match knob {
+                Knob::Rate(a) => self.system.mounts[m].rates[a],
+                Knob::Position(c) => sign * self.system.mounts[m].position[c],
+            };
+            if (other - now).abs() > 1e-9 * (1.0 + now.abs()) {
+                return self.err(v.mounts.span(), &key("mounts"), format!("the linked mounts differ as built ({now} and {other}): a link needs them equal (mirrored where listed)"));
+            }
+        }
+        if now < b[0] || now > b[1] {
+            return self.err(
+                v.bounds.span(),
+                &key("bounds"),
+                format!("the as-built value {now} lies outside [{}, {}]", b[0], b[1]),
+            );
+        }
+        Ok(var)
+    }
+}
