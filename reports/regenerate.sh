@@ -19,3 +19,5 @@ rm -rf reports/damper_a5 reports/quarter_car_road_comfort
 for c in modes summary; do run "$c" studies/damper_a5.toml; done
 run mounts studies/quarter_car_road_comfort.toml
 run linearise studies/damper_linearisation_a2_1.toml
+rm -rf reports/hillman_minx_1968_powertrain
+run powertrain studies/hillman_minx_1968_powertrain.toml

@@ -10,7 +10,7 @@ mod plots;
 mod render;
 mod run;
 
-pub use run::{run, PlacementRow, PowertrainRun};
+pub use run::{run, PlacementRow, PowertrainRun, LAYOUT_SLP};
 
 use crate::report::Artifacts;
 use crate::study::powertrain::PowertrainStudy;

@@ -81,6 +81,13 @@ pub struct PowertrainRun {
     pub layout: Option<LayoutOutcome>,
 }
 
+/// The SLP of the layout optimisation: the least KED is flat near 100 %, where smaller steps
+/// buy nothing an engineer can use, so 10⁻⁵ of the unit cube and 100 iterations per start.
+pub const LAYOUT_SLP: Slp = Slp {
+    tolerance: 1e-5,
+    max_iterations: 100,
+};
+
 fn failed(what: &str) -> JobError {
     JobError::Analysis(format!("powertrain: {what}"))
 }
@@ -136,15 +143,8 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         .unwrap_or_default();
     let layout = match &study.layout {
         Some(l) => Some(
-            optimise_layout(
-                &l.problem,
-                l.starts,
-                &Slp {
-                    tolerance: 1e-6,
-                    max_iterations: 200,
-                },
-            )
-            .map_err(|e| failed(&e.to_string()))?,
+            optimise_layout(&l.problem, l.starts, &LAYOUT_SLP)
+                .map_err(|e| failed(&e.to_string()))?,
         ),
         None => None,
     };

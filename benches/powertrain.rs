@@ -1,0 +1,60 @@
+//! The six-DOF powertrain (issue 13) on this machine:
+//!
+//! * `powertrain/modes_ked`: assemble, modes and KED of the shipped three-mount study
+//!   (`studies/hillman_minx_1968_powertrain.toml`) — one design evaluation of the layout problem.
+//! * `powertrain/linearise_21`: analytic gradients of objective and constraints for the
+//!   benchmark's 21 variables (`benches/powertrain_four_mounts.toml`).
+//! * `powertrain/optimise_21_vars_16_starts`: the issue's speed problem — 12 mount rates and 9
+//!   position coordinates, KED and frequency constraints, 16 SLP starts (rayon) — to optimum.
+//!
+//! `benches/powertrain_scipy.py` solves the same problem with numpy `eigh` + scipy SLSQP.
+
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use shake::commands::powertrain::LAYOUT_SLP;
+use shake::optimise::powertrain::optimise_layout;
+use shake::optimise::SmoothProblem;
+use shake::study::powertrain::PowertrainStudy;
+
+fn load(path: &str) -> PowertrainStudy {
+    PowertrainStudy::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(path))
+        .unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn benches(c: &mut Criterion) {
+    let shipped = load("studies/hillman_minx_1968_powertrain.toml");
+    let bench = load("benches/powertrain_four_mounts.toml");
+    let layout = bench.layout.as_ref().expect("the benchmark has a [layout]");
+    let p = &layout.problem;
+    let u0 = p.as_built();
+    let mut g = c.benchmark_group("powertrain");
+    g.measurement_time(Duration::from_secs(5));
+    let shipped_problem = &shipped.layout.as_ref().expect("shipped [layout]").problem;
+    let su = shipped_problem.as_built();
+    g.bench_function("modes_ked", |b| {
+        b.iter(|| black_box(shipped_problem.evaluate_unit(black_box(&su)).unwrap()))
+    });
+    let d = p.evaluate_unit(&u0).unwrap();
+    g.bench_function("linearise_21", |b| {
+        b.iter(|| black_box(p.linearise(black_box(&d)).unwrap()))
+    });
+    g.sample_size(10);
+    g.bench_function("optimise_21_vars_16_starts", |b| {
+        b.iter(|| black_box(optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap()))
+    });
+    g.finish();
+    let out = optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap();
+    println!(
+        "rust optimum: least roll KED {:.6} (as built {:.6}), feasible {}",
+        -p.objective(&out.best),
+        -p.objective(&out.as_built),
+        p.feasible(&out.best)
+    );
+}
+
+criterion_group!(powertrain, benches);
+criterion_main!(powertrain);
