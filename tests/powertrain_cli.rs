@@ -55,6 +55,7 @@ fn the_shipped_study_writes_its_files_with_the_contract_headers() {
             "{f}"
         );
     }
+    assert!(header(&out.join("optimum.csv")).starts_with("name,value,unit"));
     let ked = std::fs::read_to_string(out.join("ked.csv")).unwrap();
     for row in ked.lines().skip(1) {
         let sum: f64 = row
@@ -211,4 +212,19 @@ fn an_unknown_direction_name_is_refused() {
 fn an_rpm_range_with_a_zero_is_refused() {
     let t = replaced_once(STUDY, "from = 600", "from = 0");
     refused("rpm", &t, "rpm = {", &["excitation.rpm.from", "0 rev/min"]);
+}
+
+#[test]
+fn a_layout_variable_naming_an_unknown_mount_is_refused() {
+    let t = replaced_once(
+        STUDY,
+        "mounts = [\"rear\"]\nrate = \"w\"",
+        "mounts = [\"tail\"]\nrate = \"w\"",
+    );
+    refused(
+        "layout",
+        &t,
+        "mounts = [\"tail\"]",
+        &["layout.variables[2].mounts", "unknown mount `tail`"],
+    );
 }

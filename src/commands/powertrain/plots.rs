@@ -305,9 +305,21 @@ fn placement_chart(study: &PowertrainStudy, run: &PowertrainRun) -> String {
     if let Some((f, _)) = &p.wheel_hop {
         rule(*f, "wheel hop", "#1f77b4");
     }
+    frequency_axis(&mut s, &x, (left, width - right), bottom, top_hz);
+    s.finish()
+}
+
+/// The frequency axis under the placement chart, ticks every 5 or 10 Hz.
+fn frequency_axis(
+    s: &mut Sketch,
+    x: &dyn Fn(f64) -> f64,
+    span: (f64, f64),
+    bottom: f64,
+    top_hz: f64,
+) {
     s.line(
-        (left, bottom + 24.0),
-        (width - right, bottom + 24.0),
+        (span.0, bottom + 24.0),
+        (span.1, bottom + 24.0),
         "#000000",
         1.0,
         false,
@@ -330,11 +342,5 @@ fn placement_chart(study: &PowertrainStudy, run: &PowertrainRun) -> String {
         );
         f += step;
     }
-    s.text(
-        (width - right, bottom + 54.0),
-        "frequency (Hz)",
-        11.0,
-        Anchor::End,
-    );
-    s.finish()
+    s.text((span.1, bottom + 54.0), "frequency (Hz)", 11.0, Anchor::End);
 }

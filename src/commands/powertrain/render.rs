@@ -260,7 +260,12 @@ fn percent_table(t: &Table) -> Table {
     for r in &mut p.rows {
         for c in r.iter_mut().take(8).skip(1) {
             if let Ok(v) = c.parse::<f64>() {
-                *c = sig(v, 4);
+                // Shares below 10⁻⁹ % are rounding in the eigen-solve; shown as 0 (the CSV keeps them).
+                *c = if v.abs() < 1e-9 {
+                    "0".into()
+                } else {
+                    sig(v, 4)
+                };
             }
         }
     }
@@ -309,9 +314,28 @@ fn report(
     md.image("Frequency placement", "placement.svg");
     md.heading("The pitch plane");
     md.para(&format!(
-        "Restricted to z and pitch (the other DOFs held), the model gives {} Hz; the pitch-plane A.2.3 model has only these two DOFs. The full six-DOF frequencies differ where the mounts' heights and shear rates couple fore-aft motion and roll into them.",
+        "Restricted to z and pitch (the other DOFs held), this layout gives {} Hz. A.2.3's pitch-plane engine on its mounts gives 7.685 and 9.042 Hz: the vertical rates and stations are the same, and the difference is the fore-aft shear rates acting at the mounts' heights below the c.g. (k_x·h² adds to the pitch stiffness), which a pitch-plane model has no place for. With the mounts at c.g. height the spatial model gives A.2.3's frequencies to 1e-10 (tests/powertrain_pitch_plane.rs).",
         run.pitch_plane_hz.iter().map(|f| sig(*f, 5)).collect::<Vec<_>>().join(" and ")
     ));
+    statics_section(study, run, &mut md);
+    responses_section(study, run, &mut md);
+    match (&study.layout, &run.layout) {
+        (Some(l), Some(o)) => {
+            super::layout::section(study, &l.problem, o, &mut md);
+            if let Some((before, after)) = run.layout_axis_angles {
+                md.para(&format!("The elastic axis nearest the TRA: {before:.2}° from it as built, {after:.2}° at the optimum."));
+            }
+        }
+        _ => {
+            md.heading("Layout optimisation");
+            md.para("None: the study has no [layout] section.");
+        }
+    }
+    md.finish()
+}
+
+fn statics_section(study: &PowertrainStudy, run: &PowertrainRun, md: &mut Markdown) {
+    let u = study.units;
     md.heading("Static deflection and mount loads");
     md.para(&format!("Forces of the mounts on the unit ({}); deflections in each mount's axes u, v, w ({}). Statics.csv holds every component.", u.force(), u.length()));
     let mut t = Table::new(&[
@@ -359,15 +383,6 @@ fn report(
             u.length()
         ));
     }
-    responses_section(study, run, &mut md);
-    match (&study.layout, &run.layout) {
-        (Some(l), Some(o)) => super::layout::section(study, &l.problem, o, &mut md),
-        _ => {
-            md.heading("Layout optimisation");
-            md.para("None: the study has no [layout] section.");
-        }
-    }
-    md.finish()
 }
 
 fn responses_section(study: &PowertrainStudy, run: &PowertrainRun, md: &mut Markdown) {

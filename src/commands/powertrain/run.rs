@@ -8,7 +8,7 @@ use crate::analysis::powertrain::{
     ElasticAxes, ForcedResponse, PowertrainMode, StaticCase, TorqueRollAxis,
 };
 use crate::linalg::generalised_symmetric_eigen;
-use crate::model::spatial::{Direction, SpatialModel};
+use crate::model::spatial::{Direction, SpatialModel, SpatialSystem};
 use crate::optimise::powertrain::{optimise_layout, LayoutOutcome};
 use crate::optimise::sqp::Slp;
 use crate::study::powertrain::{Band, PowertrainStudy};
@@ -79,6 +79,19 @@ pub struct PowertrainRun {
     pub pitch_plane_hz: Vec<f64>,
     /// The layout optimisation, when the study has `[layout]`.
     pub layout: Option<LayoutOutcome>,
+    /// Angle (deg) between the TRA and the nearest elastic axis, as built and at the optimum.
+    pub layout_axis_angles: Option<(f64, f64)>,
+}
+
+/// Angle between the TRA and the elastic axis nearest it.
+fn nearest_axis_angle(system: &SpatialSystem, tra: &TorqueRollAxis) -> Option<f64> {
+    let e = elastic_axes(system, &system.assemble())?;
+    Some(
+        e.axes
+            .iter()
+            .map(|a| angle_between_deg(&a.direction, &tra.direction))
+            .fold(90.0, f64::min),
+    )
 }
 
 /// The SLP of the layout optimisation: the least KED is flat near 100 %, where smaller steps
@@ -148,8 +161,15 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         ),
         None => None,
     };
+    let layout_axis_angles = layout.as_ref().and_then(|o| {
+        Some((
+            nearest_axis_angle(&o.as_built.system, &tra)?,
+            nearest_axis_angle(&o.best.system, &tra)?,
+        ))
+    });
     Ok(PowertrainRun {
         layout,
+        layout_axis_angles,
         model,
         modes,
         ked_tra,

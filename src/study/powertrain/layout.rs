@@ -49,7 +49,7 @@ impl Context<'_> {
             .maximise_ked
             .get_ref()
             .iter()
-            .map(|d| super::validate::direction(*d))
+            .map(|d| d.direction())
             .collect();
         if targets.is_empty() {
             return self.err(
@@ -115,7 +115,7 @@ impl Context<'_> {
             .collect();
         let ceiling_hz = l
             .idle_rule
-            .then(|| self.placement.idle_factor * self.idle_firing_hz);
+            .then_some(self.placement.idle_factor * self.idle_firing_hz);
         Ok(Layout {
             problem: LayoutProblem {
                 base: self.system.clone(),
@@ -250,6 +250,19 @@ impl Context<'_> {
             low: b[0],
             high: b[1],
         };
+        self.as_built_fits(&var, v, &key)?;
+        Ok(var)
+    }
+
+    /// The linked mounts agree as built (mirrored where listed) and the value lies in bounds.
+    fn as_built_fits(
+        &self,
+        var: &LayoutVariable,
+        v: &LayoutVariableSpec,
+        key: &dyn Fn(&str) -> String,
+    ) -> Result<()> {
+        let b = v.bounds.get_ref();
+        let knob = var.knob;
         let now = var.read(self.system);
         for &(m, sign) in &var.mounts {
             let other = match knob {
@@ -267,6 +280,6 @@ impl Context<'_> {
                 format!("the as-built value {now} lies outside [{}, {}]", b[0], b[1]),
             );
         }
-        Ok(var)
+        Ok(())
     }
 }

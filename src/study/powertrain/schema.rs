@@ -6,6 +6,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use super::super::schema::StudySection;
+use crate::model::spatial::Direction;
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -35,6 +36,20 @@ pub enum DirectionSpec {
     Roll,
     Pitch,
     Yaw,
+}
+
+impl DirectionSpec {
+    /// The model's direction.
+    pub fn direction(self) -> Direction {
+        match self {
+            DirectionSpec::X => Direction::X,
+            DirectionSpec::Y => Direction::Y,
+            DirectionSpec::Z => Direction::Z,
+            DirectionSpec::Roll => Direction::Roll,
+            DirectionSpec::Pitch => Direction::Pitch,
+            DirectionSpec::Yaw => Direction::Yaw,
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]

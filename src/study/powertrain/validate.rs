@@ -9,7 +9,7 @@ use nalgebra::Vector3;
 use toml::Spanned;
 
 use super::schema::{
-    BandSpec, DirectionSpec, ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile, PowertrainSpec,
+    BandSpec, ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile, PowertrainSpec,
 };
 use super::{Band, DriveTorque, Placement, PowertrainStudy};
 use crate::analysis::powertrain::{check_restrained, Excitation};
@@ -33,17 +33,6 @@ pub(super) fn parse(path: &Path, src: &str) -> Result<PowertrainStudy> {
 
 struct Check<'a> {
     loc: &'a Locator<'a>,
-}
-
-pub(super) fn direction(d: DirectionSpec) -> Direction {
-    match d {
-        DirectionSpec::X => Direction::X,
-        DirectionSpec::Y => Direction::Y,
-        DirectionSpec::Z => Direction::Z,
-        DirectionSpec::Roll => Direction::Roll,
-        DirectionSpec::Pitch => Direction::Pitch,
-        DirectionSpec::Yaw => Direction::Yaw,
-    }
 }
 
 impl Check<'_> {
@@ -484,7 +473,7 @@ impl Check<'_> {
             if cylinders != 2 && cylinders != 4 {
                 return self.err(s.cylinders.span(), "excitation.secondary.cylinders", format!("expected 2 or 4 (in-line, 180° crank: secondary force n·m·r²·Ω²/l), found {cylinders}"));
             }
-            let d = direction(*s.direction.get_ref());
+            let d = s.direction.get_ref().direction();
             if d.is_rotation() {
                 return self.err(
                     s.direction.span(),
@@ -576,7 +565,7 @@ impl Check<'_> {
     }
 
     fn band(&self, i: usize, b: &BandSpec, seen: &mut HashSet<Direction>) -> Result<Band> {
-        let mode = direction(*b.mode.get_ref());
+        let mode = b.mode.get_ref().direction();
         if !seen.insert(mode) {
             return self.err(
                 b.mode.span(),
