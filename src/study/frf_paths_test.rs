@@ -14,9 +14,12 @@ fn studies() -> Vec<Study> {
         .map(|e| e.expect("entry").path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         // Linearisation plans (damper_linearisation_a2_1.toml) live here too; they are
-        // not studies.
+        // not studies. Powertrain studies (`[powertrain]`) have no pitch-plane network.
         .filter(|p| {
-            std::fs::read_to_string(p).is_ok_and(|t| t.lines().any(|l| l.trim() == "[study]"))
+            std::fs::read_to_string(p).is_ok_and(|t| {
+                t.lines().any(|l| l.trim() == "[study]")
+                    && !t.lines().any(|l| l.trim() == "[powertrain]")
+            })
         })
         .collect();
     paths.sort();
