@@ -16,6 +16,7 @@ use crate::analysis::powertrain::{check_restrained, Excitation};
 use crate::model::spatial::{
     Direction, Inertia, Mount, MountEnd, Orientation, RigidBody, SpatialSystem,
 };
+use crate::study::magnitude::out_of_range;
 use crate::study::{Locator, StudyError};
 
 type Result<T> = std::result::Result<T, StudyError>;
@@ -49,6 +50,9 @@ impl Check<'_> {
                 format!("expected a positive finite {what}, found {x}"),
             );
         }
+        if let Some(msg) = out_of_range(x, true) {
+            return self.err(v.span(), key, msg);
+        }
         Ok(x)
     }
 
@@ -66,6 +70,9 @@ impl Check<'_> {
                 key,
                 format!("expected {len} finite numbers ({what}), found {xs:?}"),
             );
+        }
+        if let Some(msg) = xs.iter().find_map(|&x| out_of_range(x, false)) {
+            return self.err(v.span(), key, msg);
         }
         Ok(xs.clone())
     }
