@@ -18,3 +18,5 @@ rm -rf reports/damper_a5 reports/quarter_car_road_comfort reports/damper_lineari
 for c in modes summary; do run "$c" studies/damper_a5.toml --out reports/damper_a5; done
 run mounts studies/quarter_car_road_comfort.toml --out reports/quarter_car_road_comfort
 run linearise studies/damper_linearisation_a2_1.toml --out reports/damper_linearisation_a2_1
+rm -rf reports/hillman_minx_1968_powertrain
+run powertrain studies/hillman_minx_1968_powertrain.toml --out reports/hillman_minx_1968_powertrain

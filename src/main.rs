@@ -17,6 +17,7 @@ use shake::analysis::spectra::Method;
 use shake::commands::linearise::Method as LineariseMethod;
 use shake::commands::{self, IdentifyOptions, JobError, ResponseColumn, SimulateOptions};
 use shake::report::{write_artifacts, Artifacts};
+use shake::study::powertrain::PowertrainStudy;
 use shake::study::{FrequencyGrid, Study};
 use shake::units::UnitSystem;
 
@@ -132,6 +133,10 @@ enum Command {
     /// Minimax optimisation of mounts and dampers → optimum.csv, carpet.csv/svg,
     /// pareto.csv/svg, history.csv, reproduction.csv, report.md.
     Mounts(Common),
+    /// Six-DOF powertrain on its mounts (a powertrain study): modes with KED, torque-roll and
+    /// elastic axes, static loads, forced response over rpm → ked.csv, ked_tra.csv, tra.csv,
+    /// statics.csv, placement.csv, response.csv, report.md, SVGs.
+    Powertrain(Common),
     /// Transfer mobility of every output for every case → frf.csv, peaks.csv, frf_<output>.svg.
     Frf {
         #[command(flatten)]
@@ -381,6 +386,22 @@ fn run(common: &Common, job: impl FnOnce(&Study) -> Result<Artifacts, JobError>)
     finish(&dir, job(&study))
 }
 
+/// `powertrain`: its study is a powertrain file, not a pitch-plane one.
+fn powertrain(common: &Common) -> ExitCode {
+    let study = match PowertrainStudy::load(&common.study) {
+        Ok(s) => s,
+        Err(e) => {
+            tell("error", &e);
+            return ExitCode::from(2);
+        }
+    };
+    let dir = common
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(study.stem()));
+    finish(&dir, commands::powertrain(&study))
+}
+
 /// Run a job on a data file (no study): output folder `--out` or `results/<file stem>/`.
 fn run_on_file(
     input: &Path,
@@ -466,6 +487,7 @@ fn main() -> ExitCode {
         Command::Modes(c) => run(c, commands::modes),
         Command::Summary(c) => run(c, commands::summary),
         Command::Mounts(c) => run(c, commands::mounts),
+        Command::Powertrain(c) => powertrain(c),
         Command::Frf {
             common,
             grid,

@@ -73,6 +73,7 @@ mod error;
 pub mod grid;
 mod magnitude;
 pub mod optimisation;
+pub mod powertrain;
 mod schema;
 mod schema_shake;
 mod shake_sections;
