@@ -72,6 +72,8 @@ pub mod derivative_free;
 pub mod design;
 pub mod evaluate;
 pub mod frf_problem;
+pub mod kkt;
+pub mod multistart;
 pub mod problem;
 pub mod sensitivity;
 pub mod smooth;

@@ -224,6 +224,12 @@ impl Algorithm {
     }
 }
 
+/// Default `starts` of `[method]`.
+pub const DEFAULT_STARTS: usize = 16;
+
+/// Most `starts` a study may ask for.
+pub const MAX_STARTS: usize = 1024;
+
 /// Solver settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Method {
@@ -233,8 +239,11 @@ pub struct Method {
     pub tolerance: f64,
     /// Iteration limit.
     pub max_iterations: usize,
-    /// Seed for the particle swarm.
+    /// Seed for the particle swarm and the multi-start's Latin hypercube.
     pub seed: u64,
+    /// Starts of the multi-start SLP: the study's start, the as-built design and
+    /// `starts − 2` Latin-hypercube points (just the study's start when 1).
+    pub starts: usize,
     /// Solvers run as cross-checks beside the main one.
     pub cross_checks: Vec<Algorithm>,
 }

@@ -46,13 +46,20 @@ pub fn merit<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64) -> f64 {
                 .sum::<f64>()
 }
 
-struct Lp {
-    du: Vec<f64>,
-    model_merit: f64,
+/// A solved linear subproblem.
+pub(crate) struct Lp {
+    /// The step in the unit cube.
+    pub(crate) du: Vec<f64>,
+    /// The LP's merit at the step (t + ρ Σ s).
+    pub(crate) model_merit: f64,
+    /// Clarabel's duals z ≥ 0 (q + Aᵀz = 0), one per row: the objective points, then per
+    /// constraint its points and its slack's sign row, then per variable the upper and the
+    /// lower step row.
+    pub(crate) duals: Vec<f64>,
 }
 
 /// What one linear subproblem gave.
-enum Subproblem {
+pub(crate) enum Subproblem {
     /// Clarabel solved it.
     Solved(Lp),
     /// Clarabel ran but returned this status (not solved or almost solved).
@@ -61,8 +68,23 @@ enum Subproblem {
     Failed(String),
 }
 
+/// How accurately clarabel solves a subproblem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Accuracy {
+    /// Clarabel's defaults (gap and feasibility 10⁻⁸): enough for a step.
+    Step,
+    /// Gap and feasibility 10⁻¹²: the duals are read as multipliers.
+    Duals,
+}
+
 /// The LP of the module docs at `u` from the linearisation `lin`, objective scaled by `f0`.
-fn solve_lp(lin: &Linearisation, u: &[f64], f0: f64, delta: f64) -> Subproblem {
+pub(crate) fn solve_lp(
+    lin: &Linearisation,
+    u: &[f64],
+    f0: f64,
+    delta: f64,
+    accuracy: Accuracy,
+) -> Subproblem {
     let n = u.len();
     let mc = lin.constraints.len();
     let nz = n + 1 + mc;
@@ -115,15 +137,29 @@ fn solve_lp(lin: &Linearisation, u: &[f64], f0: f64, delta: f64) -> Subproblem {
     for qi in q.iter_mut().skip(n + 1) {
         *qi = PENALTY;
     }
-    solve_linear_program(&a, &b, &q, n)
+    solve_linear_program(&a, &b, &q, n, accuracy)
 }
 
 /// Solve min qᵀz s.t. A z ≤ b with clarabel (A z + s = b, s ≥ 0); z = (du, t, slacks), `n`
 /// design variables first.
-fn solve_linear_program(a: &CscMatrix<f64>, b: &[f64], q: &[f64], n: usize) -> Subproblem {
+fn solve_linear_program(
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    q: &[f64],
+    n: usize,
+    accuracy: Accuracy,
+) -> Subproblem {
     let nz = q.len();
     let p = CscMatrix::new_from_triplets(nz, nz, Vec::new(), Vec::new(), Vec::new());
-    let settings = match DefaultSettingsBuilder::default().verbose(false).build() {
+    let mut builder = DefaultSettingsBuilder::default();
+    builder.verbose(false);
+    if accuracy == Accuracy::Duals {
+        builder
+            .tol_gap_abs(1e-12)
+            .tol_gap_rel(1e-12)
+            .tol_feas(1e-12);
+    }
+    let settings = match builder.build() {
         Ok(s) => s,
         Err(e) => return Subproblem::Failed(format!("clarabel settings: {e}")),
     };
@@ -142,6 +178,7 @@ fn solve_linear_program(a: &CscMatrix<f64>, b: &[f64], q: &[f64], n: usize) -> S
     Subproblem::Solved(Lp {
         du: z[..n].to_vec(),
         model_merit,
+        duals: solver.solution.z.clone(),
     })
 }
 
@@ -195,7 +232,7 @@ pub fn minimise<P: SmoothProblem>(
         iterations = it;
         progress.tick(it, problem.objective(&e));
         let lin = problem.linearise(&e)?;
-        let lp = match solve_lp(&lin, &u, f0, delta) {
+        let lp = match solve_lp(&lin, &u, f0, delta, Accuracy::Step) {
             Subproblem::Solved(lp) => lp,
             Subproblem::Failed(message) => {
                 termination = Termination::SubproblemFailed { message };
@@ -279,7 +316,7 @@ mod tests {
     #[test]
     fn a_solvable_lp_is_solved() {
         let (a, b) = box_lp(4);
-        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1) {
+        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1, Accuracy::Step) {
             Subproblem::Solved(lp) => assert!(lp.model_merit.abs() < 1e-6, "{}", lp.model_merit),
             Subproblem::Unsolved(s) => panic!("unsolved: {s:?}"),
             Subproblem::Failed(m) => panic!("failed: {m}"),
@@ -290,7 +327,7 @@ mod tests {
     fn a_subproblem_clarabel_cannot_build_is_a_failure_with_its_message() {
         // b one row short of A: clarabel refuses to build the solver.
         let (a, b) = box_lp(3);
-        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1) {
+        match solve_linear_program(&a, &b, &[0.0, 1.0, PENALTY], 1, Accuracy::Step) {
             Subproblem::Failed(m) => assert!(m.contains("dimensions"), "{m}"),
             _ => panic!("expected a build failure"),
         }

@@ -3,13 +3,13 @@
 //! Formatting only: nothing here calls into `optimise`.
 
 use crate::optimise::evaluate::Evaluation;
-use crate::optimise::problem::{ConstraintKind, MeasureKind};
+use crate::optimise::problem::MeasureKind;
 use crate::report::markdown::Markdown;
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
-use crate::study::Study;
 
 use super::super::JobError;
+use super::optimality::constraint_unit;
 use super::run::MountsRun;
 use crate::commands::reproduction;
 use crate::model::response_unit;
@@ -49,6 +49,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         md.heading("Constraints").table(&constraints_table(r));
     }
     md.heading("Solvers").table(&solvers_table(r));
+    super::optimality::section(r, &obj_unit, &mut md);
     super::plots::carpet_and_front(r, &mut out, &mut md)?;
     if let Some(dh) = &r.den_hartog {
         md.heading("Den Hartog's absorber formulas against the numerical optimum");
@@ -77,8 +78,11 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         sig(best.objective.value, 5),
         sig(r.as_built.objective.value, 5),
         if best.feasible() { "" } else { ", INFEASIBLE" },
-        vt.to_text()
+        super::optimality::console_text(r, &obj_unit)
     );
+    if let Some(i) = r.beaten_by {
+        out.warnings.push(super::optimality::beaten_text(r, i));
+    }
     out.unmet_goal = status;
     Ok(out)
 }
@@ -100,47 +104,115 @@ fn bool_cell(b: bool) -> String {
 
 fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
     let best = r.best();
-    let mut t = Table::new(&["name", "value", "unit"]);
-    for (v, x) in r.problem.variables.iter().zip(&best.x) {
-        t.push(vec![v.name.clone(), num(*x), v.unit.clone()]);
+    let mut t = Table::new(&[
+        "name",
+        "value",
+        "unit",
+        "at_bound",
+        "multiplier",
+        "multiplier_unit",
+    ]);
+    let blank = || vec![String::new(); 3];
+    let row = |t: &mut Table, mut cells: Vec<String>, extra: Vec<String>| {
+        cells.extend(extra);
+        t.push(cells);
+    };
+    for (i, (v, x)) in r.problem.variables.iter().zip(&best.x).enumerate() {
+        row(
+            &mut t,
+            vec![v.name.clone(), num(*x), v.unit.clone()],
+            super::optimality::variable_columns(r, i),
+        );
     }
-    t.push(vec![
-        "objective".into(),
-        num(best.objective.value),
-        obj_unit.to_string(),
-    ]);
-    t.push(vec![
-        "objective_frequency_hz".into(),
-        num(best.objective.at_hz),
-        "Hz".into(),
-    ]);
-    for (c, v) in r.problem.constraints.iter().zip(&best.constraints) {
+    row(
+        &mut t,
+        vec![
+            "objective".into(),
+            num(best.objective.value),
+            obj_unit.to_string(),
+        ],
+        blank(),
+    );
+    row(
+        &mut t,
+        vec![
+            "objective_frequency_hz".into(),
+            num(best.objective.at_hz),
+            "Hz".into(),
+        ],
+        blank(),
+    );
+    for (i, (c, v)) in r
+        .problem
+        .constraints
+        .iter()
+        .zip(&best.constraints)
+        .enumerate()
+    {
         let unit = constraint_unit(r.study, &c.kind);
-        t.push(vec![c.name.clone(), num(v.value), unit.clone()]);
-        t.push(vec![format!("{}.margin", c.name), num(v.margin), unit]);
+        row(
+            &mut t,
+            vec![c.name.clone(), num(v.value), unit.clone()],
+            super::optimality::constraint_columns(r, obj_unit, i),
+        );
+        row(
+            &mut t,
+            vec![format!("{}.margin", c.name), num(v.margin), unit],
+            blank(),
+        );
     }
     for d in &r.estimates {
-        t.push(vec![
-            format!("{}.damping_factor", d.name),
-            num(d.damping_factor),
-            "1".into(),
-        ]);
-        t.push(vec![
-            format!("{}.frequency_hz", d.name),
-            num(d.frequency_hz),
-            "Hz".into(),
-        ]);
+        row(
+            &mut t,
+            vec![
+                format!("{}.damping_factor", d.name),
+                num(d.damping_factor),
+                "1".into(),
+            ],
+            blank(),
+        );
+        row(
+            &mut t,
+            vec![
+                format!("{}.frequency_hz", d.name),
+                num(d.frequency_hz),
+                "Hz".into(),
+            ],
+            blank(),
+        );
     }
-    t.push(vec![
-        "feasible".into(),
-        bool_cell(best.feasible()),
-        "bool".into(),
-    ]);
-    t.push(vec![
-        "converged".into(),
-        bool_cell(r.main.outcome.converged()),
-        "bool".into(),
-    ]);
+    row(
+        &mut t,
+        vec!["feasible".into(), bool_cell(best.feasible()), "bool".into()],
+        blank(),
+    );
+    row(
+        &mut t,
+        vec![
+            "converged".into(),
+            bool_cell(r.best_run().outcome.converged()),
+            "bool".into(),
+        ],
+        blank(),
+    );
+    if let Some(k) = &r.kkt {
+        row(
+            &mut t,
+            vec!["kkt_residual".into(), num(k.residual), obj_unit.to_string()],
+            blank(),
+        );
+    }
+    if let Some(ms) = &r.multistart {
+        row(
+            &mut t,
+            vec![
+                "starts_in_best_basin".into(),
+                ms.in_best_basin.to_string(),
+                format!("of {}", ms.runs.len()),
+            ],
+            blank(),
+        );
+    }
     t
 }
 
@@ -190,6 +262,7 @@ fn variables_table(r: &MountsRun) -> Table {
         "unit",
         "∂objective/∂x",
         "elasticity",
+        "bound",
     ]);
     for (i, v) in r.problem.variables.iter().enumerate() {
         let dfdx = r.objective_gradient[i];
@@ -203,6 +276,7 @@ fn variables_table(r: &MountsRun) -> Table {
             v.unit.clone(),
             sig(dfdx, 3),
             sig(el, 3),
+            super::optimality::bound_text(r, i).into(),
         ]);
     }
     t
@@ -238,12 +312,22 @@ fn objective_section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
 }
 
 fn constraints_table(r: &MountsRun) -> Table {
-    let mut t = Table::new(&["constraint", "as built", "optimum", "margin", "active"]);
-    for (c, (b, a)) in r
+    let mut t = Table::new(&[
+        "constraint",
+        "as built",
+        "optimum",
+        "margin",
+        "active",
+        "multiplier",
+        "multiplier unit",
+    ]);
+    let obj_unit = objective_unit(r);
+    for (i, (c, (b, a))) in r
         .problem
         .constraints
         .iter()
         .zip(r.best().constraints.iter().zip(&r.as_built.constraints))
+        .enumerate()
     {
         let active = b.normalised.abs() <= ACTIVE_TOLERANCE;
         t.push(vec![
@@ -258,6 +342,8 @@ fn constraints_table(r: &MountsRun) -> Table {
             } else {
                 String::new()
             },
+            super::optimality::multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
+            super::optimality::multiplier_unit(r, &obj_unit, i),
         ]);
     }
     t
@@ -293,31 +379,14 @@ fn solvers_table(r: &MountsRun) -> Table {
     t
 }
 
-/// The unit of a constraint's value.
-pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
-    match kind {
-        ConstraintKind::Response { factor, probe, .. } => {
-            if *factor != 1.0 {
-                study.units.force().into()
-            } else if probe.is_rotation() {
-                "rad".into()
-            } else {
-                study.units.length().into()
-            }
-        }
-        ConstraintKind::DampingFactor { .. } => "1".into(),
-        ConstraintKind::Isolation { .. } => "Hz".into(),
-    }
-}
-
 /// Why the goal was not reached, if it was not: no feasible design, or a main solver that
 /// stopped without converging.
 fn status_text(r: &MountsRun) -> Option<String> {
-    let main = &r.main.outcome;
+    let main = &r.best_run().outcome;
     if !main.best.feasible() {
         return Some(infeasible_text(r, &main.best));
     }
-    let name = r.problem.method.algorithm.name();
+    let name = r.best_run().algorithm.name();
     match &main.termination {
         t if t.converged() => None,
         crate::optimise::Termination::IterationLimit => Some(format!(
@@ -373,7 +442,7 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("studies")
             .join("quarter_car_a3.toml");
-        let study = Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let study = crate::study::Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let problem = study.optimisation.as_ref().expect("an optimisation");
         let mut r = super::super::run::run_mounts(&study, problem, &mut Quiet).unwrap();
         let message = "clarabel: Bad input data: A and b incompatible dimensions";

@@ -6,11 +6,15 @@ use std::collections::BTreeMap;
 
 use crate::analysis::decoupled::{decoupled, DecoupledResult};
 use crate::analysis::den_hartog::AbsorberOptimum;
+use crate::optimise::derivative_free::NelderMead;
 use crate::optimise::evaluate::{Evaluation, Evaluator};
+use crate::optimise::kkt::{kkt, Kkt};
+use crate::optimise::multistart::{best_index, latin_hypercube, multistart, MultiStart, StartKind};
 use crate::optimise::problem::{
     Algorithm, Carpet, Measure, ParameterPath, Pareto, Problem, Target,
 };
 use crate::optimise::sensitivity::gradients;
+use crate::optimise::sqp::Slp;
 use crate::optimise::sweep::{self, TradeOff};
 use crate::optimise::{run, Outcome, Progress};
 use crate::study::Study;
@@ -89,10 +93,18 @@ pub struct MountsRun<'a> {
     pub problem: &'a Problem,
     /// The as-built design.
     pub as_built: Evaluation,
-    /// The main solver.
+    /// The main solver (its best start when multi-started).
     pub main: SolverRun,
+    /// Every start of the main solver, where it was multi-started.
+    pub multistart: Option<MultiStart<Evaluation>>,
     /// The cross-checks, in the study's order.
     pub checks: Vec<SolverRun>,
+    /// The cross-check whose design beat the main solver's, if one did (its index in
+    /// `checks`): its design is then the reported optimum.
+    pub beaten_by: Option<usize>,
+    /// Multipliers and KKT residual at the reported optimum (`None` when clarabel gave no
+    /// solution of the multiplier LP).
+    pub kkt: Option<Kkt>,
     /// ∂objective/∂x per variable at the optimum (per physical unit).
     pub objective_gradient: Vec<f64>,
     /// The decoupled estimates at the optimum.
@@ -108,9 +120,14 @@ pub struct MountsRun<'a> {
 }
 
 impl MountsRun<'_> {
-    /// The best design of the main solver.
+    /// The reported optimum: the best feasible design any solver of the run found.
     pub fn best(&self) -> &Evaluation {
-        &self.main.outcome.best
+        &self.best_run().outcome.best
+    }
+
+    /// The solver run whose design is the reported optimum.
+    pub fn best_run(&self) -> &SolverRun {
+        self.beaten_by.map_or(&self.main, |i| &self.checks[i])
     }
 
     /// Every solver run, the main one first.
@@ -133,17 +150,24 @@ pub fn run_mounts<'a>(
 ) -> Result<MountsRun<'a>, JobError> {
     let ev = Evaluator::new(crate::optimise::DesignSpace::new(study.baseline(), problem));
     let as_built = ev.evaluate(&ev.space.as_built())?;
-    let main = SolverRun {
-        algorithm: problem.method.algorithm,
-        outcome: run(&ev, problem.method.algorithm, progress)?,
-    };
+    let (main, multistart) = main_solver(&ev, progress)?;
     let mut checks = Vec::new();
     for &algorithm in &problem.method.cross_checks {
         progress.stage(&format!("cross-check: {}", algorithm.name()));
         let outcome = run(&ev, algorithm, progress)?;
         checks.push(SolverRun { algorithm, outcome });
     }
-    let best = &main.outcome.best;
+    let all: Vec<Option<&Outcome>> = std::iter::once(&main)
+        .chain(&checks)
+        .map(|s| Some(&s.outcome))
+        .collect();
+    // The main solver keeps ties: a check must be strictly better to take over.
+    let beaten_by = match best_index(&ev, &all) {
+        Some(i) if i > 0 => Some(i - 1),
+        _ => None,
+    };
+    let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
+    let kkt = kkt(&ev, best)?;
     let carpet = match &problem.carpet {
         Some(c) => {
             progress.stage("carpet");
@@ -173,6 +197,9 @@ pub fn run_mounts<'a>(
         study,
         problem,
         as_built,
+        multistart,
+        beaten_by,
+        kkt,
         checks,
         objective_gradient,
         estimates,
@@ -182,6 +209,58 @@ pub fn run_mounts<'a>(
         summary: super::super::quantities(study)?.values,
         main,
     })
+}
+
+/// The main solver: multi-started where it is a local one (SLP, Nelder–Mead) and `starts` > 1.
+fn main_solver(
+    ev: &Evaluator,
+    progress: &mut dyn Stage,
+) -> Result<(SolverRun, Option<MultiStart<Evaluation>>), JobError> {
+    let method = &ev.space.problem.method;
+    let algorithm = method.algorithm;
+    let local = matches!(algorithm, Algorithm::Sqp | Algorithm::NelderMead);
+    if !local || method.starts <= 1 {
+        let outcome = run(ev, algorithm, progress)?;
+        return Ok((SolverRun { algorithm, outcome }, None));
+    }
+    progress.stage(&format!(
+        "{} from {} starts",
+        algorithm.name(),
+        method.starts
+    ));
+    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
+    let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];
+    starts.push((
+        StartKind::AsBuilt,
+        clamp(ev.space.to_unit(&ev.space.as_built())),
+    ));
+    let filling = latin_hypercube(ev.space.dimension(), method.starts - 2, method.seed);
+    starts.extend(
+        filling
+            .into_iter()
+            .enumerate()
+            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
+    );
+    let ms = match algorithm {
+        Algorithm::NelderMead => multistart(
+            ev,
+            &NelderMead {
+                tolerance: method.tolerance,
+                max_iterations: method.max_iterations,
+            },
+            starts,
+        )?,
+        _ => multistart(
+            ev,
+            &Slp {
+                tolerance: method.tolerance,
+                max_iterations: method.max_iterations,
+            },
+            starts,
+        )?,
+    };
+    let outcome = ms.best_outcome.clone();
+    Ok((SolverRun { algorithm, outcome }, Some(ms)))
 }
 
 /// ∂objective/∂x at `best`, per physical unit: the unit-cube gradient over dx/du.

@@ -14,6 +14,7 @@ use crate::optimise::problem::{
     Algorithm, Carpet, Constraint, ConstraintKind, Method, Objective, Pareto, Problem, Target,
     Variable,
 };
+use crate::optimise::problem::{DEFAULT_STARTS, MAX_STARTS};
 
 impl Context<'_> {
     fn target(&self, v: &VariableSpec, key: &str) -> Result<Target> {
@@ -371,6 +372,19 @@ impl Context<'_> {
                     Some(s) => return self.err(span(s), "method.seed", "expected a seed ≥ 0"),
                     None => 1968,
                 };
+                let starts = match &m.starts {
+                    Some(n) if (1..=MAX_STARTS as i64).contains(n.get_ref()) => {
+                        *n.get_ref() as usize
+                    }
+                    Some(n) => {
+                        return self.err(
+                            span(n),
+                            "method.starts",
+                            format!("expected 1 to {MAX_STARTS} starts, found {}", n.get_ref()),
+                        )
+                    }
+                    None => DEFAULT_STARTS,
+                };
                 let cross_checks = m
                     .cross_checks
                     .iter()
@@ -381,6 +395,7 @@ impl Context<'_> {
                     tolerance,
                     max_iterations,
                     seed,
+                    starts,
                     cross_checks,
                 }
             }
@@ -389,6 +404,7 @@ impl Context<'_> {
                 tolerance: 1e-4,
                 max_iterations: 100,
                 seed: 1968,
+                starts: DEFAULT_STARTS,
                 cross_checks: Vec::new(),
             },
         })

@@ -1,0 +1,233 @@
+//! What the optimum is and why it is one: each variable's bound state, each constraint's
+//! Lagrange multiplier in the objective's units per the constraint's, the KKT residual, the
+//! multi-start's starts and basin count, and whether a cross-check beat the main solver.
+//! Formatting only, from the [`MountsRun`].
+
+use crate::optimise::evaluate::ConstraintValue;
+use crate::optimise::kkt::Bound;
+use crate::optimise::problem::ConstraintKind;
+use crate::report::markdown::Markdown;
+use crate::report::table::{num, sig, Table};
+use crate::study::Study;
+
+use super::run::MountsRun;
+
+/// The unit of a constraint's value.
+pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
+    match kind {
+        ConstraintKind::Response { factor, probe, .. } => {
+            if *factor != 1.0 {
+                study.units.force().into()
+            } else if probe.is_rotation() {
+                "rad".into()
+            } else {
+                study.units.length().into()
+            }
+        }
+        ConstraintKind::DampingFactor { .. } => "1".into(),
+        ConstraintKind::Isolation { .. } => "Hz".into(),
+    }
+}
+
+/// "at lower bound", "at upper bound" or "" for variable `i` of the optimum.
+pub fn bound_text(r: &MountsRun, i: usize) -> &'static str {
+    match r.kkt.as_ref().map(|k| k.bounds[i]) {
+        Some(Bound::Lower) => "at lower bound",
+        Some(Bound::Upper) => "at upper bound",
+        _ => "",
+    }
+}
+
+/// A constraint's limit in its own units: the g = value/limit − 1 (upper) or 1 − value/limit
+/// (lower) normalisation that reproduces its normalised value.
+fn limit_of(c: &ConstraintValue) -> f64 {
+    let upper = c.value + c.margin;
+    if ((c.value / upper - 1.0) - c.normalised).abs() <= 1e-9 * (1.0 + c.normalised.abs()) {
+        upper
+    } else {
+        c.value - c.margin
+    }
+}
+
+/// Constraint `i`'s multiplier at the optimum, objective units per unit of the constraint's
+/// quantity: Σ μ f0 (per unit of g) over |limit|. `None` without a KKT solution.
+pub fn multiplier(r: &MountsRun, i: usize) -> Option<f64> {
+    let k = r.kkt.as_ref()?;
+    let limit = limit_of(&r.best().constraints[i]).abs();
+    Some(k.constraint_multipliers[i] / limit.max(f64::MIN_POSITIVE))
+}
+
+/// The unit of constraint `i`'s multiplier.
+pub fn multiplier_unit(r: &MountsRun, obj_unit: &str, i: usize) -> String {
+    format!(
+        "{obj_unit} per {}",
+        constraint_unit(r.study, &r.problem.constraints[i].kind)
+    )
+}
+
+/// The short table of stdout: variables with bound flags, constraints with margin and
+/// multiplier, the KKT residual and the termination.
+pub fn console_text(r: &MountsRun, obj_unit: &str) -> String {
+    let best = r.best();
+    let mut v = Table::new(&["variable", "optimum", "unit", "bound"]);
+    for (i, var) in r.problem.variables.iter().enumerate() {
+        v.push(vec![
+            var.name.clone(),
+            sig(best.x[i], 4),
+            var.unit.clone(),
+            bound_text(r, i).into(),
+        ]);
+    }
+    let mut text = v.to_text();
+    if !r.problem.constraints.is_empty() {
+        let mut c = Table::new(&["constraint", "value", "margin", "unit", "multiplier", "per"]);
+        for (i, (con, cv)) in r
+            .problem
+            .constraints
+            .iter()
+            .zip(&best.constraints)
+            .enumerate()
+        {
+            c.push(vec![
+                con.name.clone(),
+                sig(cv.value, 4),
+                sig(cv.margin, 3),
+                constraint_unit(r.study, &con.kind),
+                multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
+                multiplier_unit(r, obj_unit, i),
+            ]);
+        }
+        text.push_str(&c.to_text());
+    }
+    text.push_str(&format!("{}\n", summary_line(r, obj_unit)));
+    text
+}
+
+/// KKT residual, termination and the multi-start's basin count, in one sentence.
+fn summary_line(r: &MountsRun, obj_unit: &str) -> String {
+    let run = r.best_run();
+    let kkt = r
+        .kkt
+        .as_ref()
+        .map_or("KKT residual n/a (no multiplier LP solution)".into(), |k| {
+            format!(
+                "KKT residual {} {obj_unit} per unit-cube length",
+                sig(k.residual, 3)
+            )
+        });
+    let starts = r.multistart.as_ref().map_or(String::new(), |m| {
+        format!(
+            "; {} of {} starts reached the best basin",
+            m.in_best_basin,
+            m.runs.len()
+        )
+    });
+    format!(
+        "{kkt}; {}: {}{starts}",
+        run.algorithm.name(),
+        run.outcome.termination
+    )
+}
+
+/// Optimum.csv's added columns (at_bound, multiplier, multiplier_unit) for variable `i`.
+pub fn variable_columns(r: &MountsRun, i: usize) -> Vec<String> {
+    let bound = match r.kkt.as_ref().map(|k| k.bounds[i]) {
+        Some(Bound::Lower) => "lower",
+        Some(Bound::Upper) => "upper",
+        _ => "",
+    };
+    let m = r.kkt.as_ref().map_or(f64::NAN, |k| k.bound_multipliers[i]);
+    vec![
+        bound.into(),
+        if bound.is_empty() {
+            String::new()
+        } else {
+            num(m)
+        },
+        String::new(),
+    ]
+}
+
+/// Optimum.csv's added columns for constraint `i`.
+pub fn constraint_columns(r: &MountsRun, obj_unit: &str, i: usize) -> Vec<String> {
+    vec![
+        String::new(),
+        multiplier(r, i).map_or(String::new(), num),
+        multiplier_unit(r, obj_unit, i),
+    ]
+}
+
+/// The report's section: KKT, the starts, and a cross-check that beat the main solver.
+pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
+    md.heading("Optimality");
+    if let Some(i) = r.beaten_by {
+        md.para(&beaten_text(r, i));
+    }
+    md.para(&format!(
+        "{}. Multipliers come from clarabel's duals of the SLP's linear subproblem solved at the \
+         optimum with a trust radius of 10⁻³ (unit cube): a constraint's multiplier is what the \
+         objective would gain per unit of its limit relaxed (objective units per the \
+         constraint's); a residual near zero says the optimum is a first-order KKT point.",
+        summary_line(r, obj_unit)
+    ));
+    if let Some(ms) = &r.multistart {
+        let mut t = Table::new(&[
+            "start",
+            "objective",
+            "feasible",
+            "evaluations",
+            "termination",
+            "variables",
+        ]);
+        for run in &ms.runs {
+            match &run.outcome {
+                Ok(o) => t.push(vec![
+                    run.kind.to_string(),
+                    sig(o.best.objective.value, 5),
+                    o.best.feasible().to_string(),
+                    o.evaluations.to_string(),
+                    o.termination.to_string(),
+                    o.best
+                        .x
+                        .iter()
+                        .map(|v| sig(*v, 4))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                ]),
+                Err(e) => t.push(vec![
+                    run.kind.to_string(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    format!("start failed: {e}"),
+                    String::new(),
+                ]),
+            }
+        }
+        md.para(&format!(
+            "Multi-start: {} from {} starts (the study's start, the as-built design and a Latin \
+             hypercube seeded {}), {} evaluations in all; best from the {}; {} reached the best \
+             basin (feasible, objective within 10⁻⁴).",
+            r.main.algorithm.name(),
+            ms.runs.len(),
+            r.problem.method.seed,
+            ms.evaluations(),
+            ms.runs[ms.best].kind,
+            ms.in_best_basin,
+        ));
+        md.table(&t);
+    }
+}
+
+/// The sentence that says a cross-check beat the main solver (also on stderr).
+pub fn beaten_text(r: &MountsRun, i: usize) -> String {
+    let check = &r.checks[i];
+    format!(
+        "The cross-check {} found a better design (objective {}) than {} (objective {}): it is \
+         the reported optimum.",
+        check.algorithm.name(),
+        sig(check.outcome.best.objective.value, 5),
+        r.main.algorithm.name(),
+        sig(r.main.outcome.best.objective.value, 5)
+    )
+}
