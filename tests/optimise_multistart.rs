@@ -6,6 +6,7 @@
 
 mod common;
 
+use shake::optimise::front::{epsilon_front, hypervolume, knee, BiObjective};
 use shake::optimise::kkt::{kkt, Bound};
 use shake::optimise::multistart::{latin_hypercube, multistart, StartKind};
 use shake::optimise::smooth::{Linearisation, SmoothProblem};
@@ -222,4 +223,115 @@ fn fewer_than_one_start_is_rejected_at_its_line() {
     assert!(e.contains("method.starts") && e.contains("found 0"), "{e}");
     let line = bad.lines().position(|l| l == "starts = 0").unwrap() + 1;
     assert!(e.contains(&format!(":{line}:")), "{e}");
+}
+
+/// f1 = u1² + u2², f2 = (u1 − 1)² + u2²: the front is u2 = 0, f2 = (1 − √f1)².
+struct Convex;
+
+impl SmoothProblem for Convex {
+    type Design = Vec<f64>;
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn evaluate_unit(&self, u: &[f64]) -> Result<Vec<f64>, OptimiseError> {
+        Ok(u.to_vec())
+    }
+    fn position(&self, d: &Vec<f64>) -> Vec<f64> {
+        d.clone()
+    }
+    fn objective(&self, d: &Vec<f64>) -> f64 {
+        d[0] * d[0] + d[1] * d[1]
+    }
+    fn constraints(&self, _: &Vec<f64>) -> Vec<f64> {
+        Vec::new()
+    }
+    fn linearise(&self, d: &Vec<f64>) -> Result<Linearisation, OptimiseError> {
+        Ok(Linearisation {
+            objective: vec![(self.objective(d), vec![2.0 * d[0], 2.0 * d[1]])],
+            constraints: Vec::new(),
+        })
+    }
+}
+
+impl BiObjective for Convex {
+    fn second(&self, d: &Vec<f64>) -> f64 {
+        (d[0] - 1.0).powi(2) + d[1] * d[1]
+    }
+    fn linearise_second(&self, d: &Vec<f64>) -> Result<Vec<(f64, Vec<f64>)>, OptimiseError> {
+        Ok(vec![(self.second(d), vec![2.0 * (d[0] - 1.0), 2.0 * d[1]])])
+    }
+}
+
+#[test]
+fn the_epsilon_front_of_a_convex_problem_is_its_analytic_front() {
+    let p = Convex;
+    let first = SLP
+        .minimise(&p, &vec![0.4, 0.6], &mut NoProgress)
+        .unwrap()
+        .best;
+    let front = epsilon_front(&p, &SLP, &first, &vec![0.9, 0.5], 25).unwrap();
+    assert!(front.conflicting);
+    assert_eq!(front.points.len(), 25);
+    for q in &front.points {
+        let exact = (1.0 - q.first.sqrt()).powi(2);
+        assert!((q.second - exact).abs() < 1e-6, "{} {}", q.first, q.second);
+    }
+    // The analytic front at the same 25 ε values (f2 = ε, f1 = (1 − √ε)²), reference (1, 1).
+    let analytic: Vec<(f64, f64)> = (0..25)
+        .map(|i| {
+            let eps = 1.0 - i as f64 / 24.0;
+            ((1.0 - eps.sqrt()).powi(2), eps)
+        })
+        .collect();
+    let computed: Vec<(f64, f64)> = front.points.iter().map(|q| (q.first, q.second)).collect();
+    let (hv, hv_exact) = (
+        hypervolume(&computed, (1.0, 1.0)),
+        hypervolume(&analytic, (1.0, 1.0)),
+    );
+    assert!((hv - hv_exact).abs() < 1e-3, "{hv} vs {hv_exact}");
+    assert!(knee(&computed).is_some());
+}
+
+#[test]
+fn measures_that_do_not_conflict_give_one_point_and_say_so() {
+    struct Same;
+    impl SmoothProblem for Same {
+        type Design = Vec<f64>;
+        fn dimension(&self) -> usize {
+            1
+        }
+        fn evaluate_unit(&self, u: &[f64]) -> Result<Vec<f64>, OptimiseError> {
+            Ok(u.to_vec())
+        }
+        fn position(&self, d: &Vec<f64>) -> Vec<f64> {
+            d.clone()
+        }
+        fn objective(&self, d: &Vec<f64>) -> f64 {
+            (d[0] - 0.5).powi(2)
+        }
+        fn constraints(&self, _: &Vec<f64>) -> Vec<f64> {
+            Vec::new()
+        }
+        fn linearise(&self, d: &Vec<f64>) -> Result<Linearisation, OptimiseError> {
+            Ok(Linearisation {
+                objective: vec![(self.objective(d), vec![2.0 * (d[0] - 0.5)])],
+                constraints: Vec::new(),
+            })
+        }
+    }
+    impl BiObjective for Same {
+        fn second(&self, d: &Vec<f64>) -> f64 {
+            2.0 * (d[0] - 0.5).powi(2) + 1.0
+        }
+        fn linearise_second(&self, d: &Vec<f64>) -> Result<Vec<(f64, Vec<f64>)>, OptimiseError> {
+            Ok(vec![(self.second(d), vec![4.0 * (d[0] - 0.5)])])
+        }
+    }
+    let first = SLP
+        .minimise(&Same, &vec![0.1], &mut NoProgress)
+        .unwrap()
+        .best;
+    let front = epsilon_front(&Same, &SLP, &first, &vec![0.9], 25).unwrap();
+    assert!(!front.conflicting);
+    assert_eq!(front.points.len(), 1);
 }

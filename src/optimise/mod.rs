@@ -72,6 +72,7 @@ pub mod derivative_free;
 pub mod design;
 pub mod evaluate;
 pub mod frf_problem;
+pub mod front;
 pub mod kkt;
 pub mod multistart;
 pub mod problem;
