@@ -463,4 +463,43 @@ mod tests {
         let report = file("report.md");
         assert!(report.contains("Goal not reached") && report.contains(message));
     }
+
+    #[test]
+    fn a_cross_check_that_beats_the_main_solver_is_the_optimum_and_says_so() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies")
+            .join("quarter_car_a3.toml");
+        let study = crate::study::Study::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let problem = study.optimisation.as_ref().expect("an optimisation");
+        let mut r = super::super::run::run_mounts(&study, problem, &mut Quiet).unwrap();
+        assert_eq!(
+            r.beaten_by, None,
+            "the SLP's multi-start is the best of this run"
+        );
+        // The grid's design, made the better one: it must become the reported optimum.
+        let grid = r
+            .checks
+            .iter()
+            .position(|c| c.algorithm == crate::optimise::Algorithm::Grid)
+            .expect("a grid cross-check");
+        r.checks[grid].outcome.best.objective.value = 0.5 * r.main.outcome.best.objective.value;
+        r.beaten_by = Some(grid);
+        let out = render(&r).unwrap();
+        assert!(
+            out.warnings
+                .iter()
+                .any(|w| w.contains("grid found a better design")),
+            "{:?}",
+            out.warnings
+        );
+        let report = out
+            .files
+            .iter()
+            .find(|(n, _)| n == "report.md")
+            .map(|(_, b)| String::from_utf8(b.clone()).unwrap())
+            .unwrap();
+        assert!(report.contains("grid found a better design"));
+        let x = r.checks[grid].outcome.best.x[0];
+        assert!(out.console.contains(&sig(x, 4)), "{}", out.console);
+    }
 }
