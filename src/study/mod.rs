@@ -71,6 +71,7 @@
 
 mod error;
 pub mod grid;
+mod magnitude;
 pub mod optimisation;
 mod schema;
 mod schema_shake;
@@ -182,7 +183,7 @@ impl Study {
         Ok(study)
     }
 
-    /// The file stem, used for the default output folder `reports/<stem>/`.
+    /// The file stem, used for the default output folder `results/<stem>/`.
     pub fn stem(&self) -> String {
         self.path
             .file_stem()

@@ -13,10 +13,15 @@ use std::ops::Range;
 use toml::Spanned;
 
 use super::error::{Locator, StudyError};
+use super::magnitude::out_of_range;
 use super::schema::StudyFile;
 use crate::model::Network;
 
 pub(super) type Result<T> = std::result::Result<T, StudyError>;
+
+/// Longest name of a body, connector, case or output (characters): names become file names
+/// (`frf_<output>.svg`) and CSV cells, and 64 is ample for a descriptive one.
+pub const MAX_NAME_CHARS: usize = 64;
 
 /// The parsed file and where it came from, for located errors.
 pub(super) struct Validator<'a> {
@@ -43,6 +48,9 @@ impl Validator<'_> {
                 format!("expected a positive finite {what}, found {x}"),
             );
         }
+        if let Some(m) = out_of_range(x, true) {
+            return self.err(span(v), key, format!("{what}: {m}"));
+        }
         Ok(x)
     }
 
@@ -56,6 +64,9 @@ impl Validator<'_> {
         if !v.is_finite() || v < 0.0 {
             return self.err(at, key, format!("expected a finite {what} ≥ 0, found {v}"));
         }
+        if let Some(m) = out_of_range(v, false) {
+            return self.err(at, key, format!("{what}: {m}"));
+        }
         Ok(v)
     }
 
@@ -67,6 +78,9 @@ impl Validator<'_> {
         let x = *v.get_ref();
         if !x.is_finite() {
             return self.err(span(v), key, format!("expected a finite number, found {x}"));
+        }
+        if let Some(m) = out_of_range(x, false) {
+            return self.err(span(v), key, m);
         }
         Ok(x)
     }
@@ -81,6 +95,17 @@ impl Validator<'_> {
                 span(name),
                 key,
                 format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
+            );
+        }
+        if s.len() > MAX_NAME_CHARS {
+            return self.err(
+                span(name),
+                key,
+                format!(
+                    "expected a name of at most {MAX_NAME_CHARS} characters (the documented \
+                     limit), found {}",
+                    s.len()
+                ),
             );
         }
         Ok(s.clone())
@@ -98,6 +123,24 @@ impl Validator<'_> {
                 key,
                 format!("`{}` is defined twice", name.get_ref()),
             );
+        }
+        Ok(())
+    }
+
+    /// Each entry of a list of names once: a body listed twice in a sum counts its mass twice.
+    pub(super) fn listed_once(&self, names: &[Spanned<String>], key: &str) -> Result<()> {
+        let mut seen = HashSet::new();
+        for n in names {
+            if !seen.insert(n.get_ref().as_str()) {
+                return self.err(
+                    span(n),
+                    key,
+                    format!(
+                        "expected each name once, found `{}` listed twice",
+                        n.get_ref()
+                    ),
+                );
+            }
         }
         Ok(())
     }
