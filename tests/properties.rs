@@ -202,7 +202,11 @@ proptest! {
         let model = Model::assemble(&net);
         let n = model.size();
         let top = undamped_modes(&model).unwrap().last().unwrap().frequency_hz;
-        let f = 1e4 * top;
+        // The mass line needs ω²M to dominate ωC as well as K: ω ≫ ‖M⁻¹C‖ (an upper bound on
+        // the damping's own rates), or a heavily damped light body (c/m ≈ 120 /s) stays off it.
+        let c = model.case_damping(&DampingCase::from_network("own", &net)).at(1e9).clone();
+        let damping_rate = (model.mass.clone().try_inverse().unwrap() * c).abs().row_sum().max();
+        let f = 1e4 * top.max(damping_rate / (2.0 * std::f64::consts::PI));
         let load = unit(n, 0);
         let e = engine_for(&model, &net, &load);
         let mut ws = e.workspace();
