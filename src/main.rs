@@ -372,23 +372,28 @@ fn identify(args: &IdentifyArgs) -> ExitCode {
 }
 
 fn run(common: &Common, job: impl FnOnce(&Study) -> Result<Artifacts, JobError>) -> ExitCode {
-    let study = match Study::load(&common.study) {
-        Ok(s) => s,
-        Err(e) => {
-            tell("error", &e);
-            return ExitCode::from(2);
-        }
-    };
-    let dir = common
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(study.stem()));
-    finish(&dir, job(&study))
+    run_loaded(common, Study::load, Study::stem, job)
 }
 
 /// `powertrain`: its study is a powertrain file, not a pitch-plane one.
 fn powertrain(common: &Common) -> ExitCode {
-    let study = match PowertrainStudy::load(&common.study) {
+    run_loaded(
+        common,
+        PowertrainStudy::load,
+        PowertrainStudy::stem,
+        commands::powertrain,
+    )
+}
+
+/// Load a study file (exit 2 on bad input, nothing written), then run `job` on it into
+/// `--out` or `results/<study stem>/`.
+fn run_loaded<S, E: std::fmt::Display>(
+    common: &Common,
+    load: impl FnOnce(&Path) -> Result<S, E>,
+    stem: impl FnOnce(&S) -> String,
+    job: impl FnOnce(&S) -> Result<Artifacts, JobError>,
+) -> ExitCode {
+    let study = match load(&common.study) {
         Ok(s) => s,
         Err(e) => {
             tell("error", &e);
@@ -398,8 +403,8 @@ fn powertrain(common: &Common) -> ExitCode {
     let dir = common
         .out
         .clone()
-        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(study.stem()));
-    finish(&dir, commands::powertrain(&study))
+        .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(stem(&study)));
+    finish(&dir, job(&study))
 }
 
 /// Run a job on a data file (no study): output folder `--out` or `results/<file stem>/`.
