@@ -1,7 +1,7 @@
 //! The optimisation problem as validated types: design variables and what they drive, the
 //! objective and constraint measures, solver settings, carpet and Pareto requests.
 //!
-//! Built by the study layer (`crate::study`, which reads them from TOML and checks every name
+//! Built by the study layer (which reads them from TOML and checks every name
 //! and range) and consumed by [`super::design`], [`super::evaluate`] and the solvers. Nothing
 //! here knows the file format: indices refer to the [`super::Baseline`]'s network, cases,
 //! outputs and decoupled estimates.

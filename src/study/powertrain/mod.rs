@@ -29,6 +29,7 @@
 //! ```
 
 mod layout;
+mod placement;
 mod schema;
 mod validate;
 

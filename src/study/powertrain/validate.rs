@@ -8,22 +8,17 @@ use std::path::Path;
 use nalgebra::Vector3;
 use toml::Spanned;
 
-use super::schema::{
-    BandSpec, ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile, PowertrainSpec,
-};
-use super::{Band, DriveTorque, Placement, PowertrainStudy};
+use super::schema::{ExcitationSpec, InertiaSpec, MountSpec, PowertrainFile, PowertrainSpec};
+use super::{DriveTorque, PowertrainStudy};
 use crate::analysis::powertrain::{check_restrained, Excitation};
-use crate::model::spatial::{
-    Direction, Inertia, Mount, MountEnd, Orientation, RigidBody, SpatialSystem,
-};
+use crate::model::spatial::{Inertia, Mount, MountEnd, Orientation, RigidBody, SpatialSystem};
 use crate::study::magnitude::out_of_range;
 use crate::study::{Locator, StudyError};
 
-type Result<T> = std::result::Result<T, StudyError>;
+pub(super) type Result<T> = std::result::Result<T, StudyError>;
 
 /// Most mounts, points and rpm values a study may hold (sizes have limits).
 const MAX_MOUNTS: usize = 64;
-const MAX_POINTS: usize = 64;
 const MAX_RPM_POINTS: i64 = 10_000;
 
 pub(super) fn parse(path: &Path, src: &str) -> Result<PowertrainStudy> {
@@ -32,16 +27,21 @@ pub(super) fn parse(path: &Path, src: &str) -> Result<PowertrainStudy> {
     Check { loc: &loc }.run(&file)
 }
 
-struct Check<'a> {
-    loc: &'a Locator<'a>,
+pub(super) struct Check<'a> {
+    pub(super) loc: &'a Locator<'a>,
 }
 
 impl Check<'_> {
-    fn err<T>(&self, at: std::ops::Range<usize>, key: &str, msg: impl Into<String>) -> Result<T> {
+    pub(super) fn err<T>(
+        &self,
+        at: std::ops::Range<usize>,
+        key: &str,
+        msg: impl Into<String>,
+    ) -> Result<T> {
         Err(self.loc.invalid(at, key, msg))
     }
 
-    fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
+    pub(super) fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
         let x = *v.get_ref();
         if !x.is_finite() || x <= 0.0 {
             return self.err(
@@ -56,7 +56,7 @@ impl Check<'_> {
         Ok(x)
     }
 
-    fn numbers(
+    pub(super) fn numbers(
         &self,
         v: &Spanned<Vec<f64>>,
         key: &str,
@@ -77,11 +77,11 @@ impl Check<'_> {
         Ok(xs.clone())
     }
 
-    fn point(&self, v: &Spanned<Vec<f64>>, key: &str) -> Result<Vector3<f64>> {
+    pub(super) fn point(&self, v: &Spanned<Vec<f64>>, key: &str) -> Result<Vector3<f64>> {
         Ok(Vector3::from_vec(self.numbers(v, key, 3, "x, y, z")?))
     }
 
-    fn identifier(
+    pub(super) fn identifier(
         &self,
         name: &Spanned<String>,
         key: &str,
@@ -499,115 +499,5 @@ impl Check<'_> {
             });
         }
         Ok((rpm, out))
-    }
-
-    fn points(&self, file: &PowertrainFile) -> Result<Vec<(String, Vector3<f64>)>> {
-        if file.points.len() > MAX_POINTS {
-            return self.err(
-                file.points[MAX_POINTS].name.span(),
-                "points",
-                format!("at most {MAX_POINTS} points"),
-            );
-        }
-        let mut seen = HashSet::new();
-        file.points
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let name = self.identifier(&p.name, &format!("points[{i}].name"), &mut seen)?;
-                Ok((
-                    name,
-                    self.point(&p.position, &format!("points[{i}].position"))?,
-                ))
-            })
-            .collect()
-    }
-
-    fn factor(&self, v: Option<&Spanned<f64>>, key: &str, default: f64) -> Result<f64> {
-        let Some(v) = v else { return Ok(default) };
-        let x = self.positive(v, key, "factor")?;
-        if x > 1.0 {
-            return self.err(
-                v.span(),
-                key,
-                format!("expected a factor in (0, 1], found {x}"),
-            );
-        }
-        Ok(x)
-    }
-
-    fn placement(&self, file: &PowertrainFile) -> Result<Placement> {
-        let p = file.placement.as_ref();
-        let idle_factor = self.factor(
-            p.and_then(|p| p.idle_factor.as_ref()),
-            "placement.idle_factor",
-            0.7,
-        )?;
-        let pickford_factor = self.factor(
-            p.and_then(|p| p.pickford_factor.as_ref()),
-            "placement.pickford_factor",
-            0.4,
-        )?;
-        let wheel_hop =
-            match p.and_then(|p| p.wheel_hop_hz.as_ref().map(|w| (w, &p.wheel_hop_source))) {
-                Some((w, source)) => Some((
-                    self.positive(w, "placement.wheel_hop_hz", "frequency in Hz")?,
-                    source.clone(),
-                )),
-                None => None,
-            };
-        let mut seen = HashSet::new();
-        let bands = file
-            .bands
-            .iter()
-            .enumerate()
-            .map(|(i, b)| self.band(i, b, &mut seen))
-            .collect::<Result<Vec<_>>>()?;
-        Ok(Placement {
-            idle_factor,
-            pickford_factor,
-            wheel_hop,
-            bands,
-        })
-    }
-
-    fn band(&self, i: usize, b: &BandSpec, seen: &mut HashSet<Direction>) -> Result<Band> {
-        let mode = b.mode.get_ref().direction();
-        if !seen.insert(mode) {
-            return self.err(
-                b.mode.span(),
-                &format!("bands[{i}].mode"),
-                format!("a band for `{}` is given twice", mode.name()),
-            );
-        }
-        let key = format!("bands[{i}].band_hz");
-        let v = self.numbers(&b.band_hz, &key, 2, "low and high edge in Hz")?;
-        if !(v[0] >= 0.0 && v[1] > v[0]) {
-            return self.err(
-                b.band_hz.span(),
-                &key,
-                format!("expected 0 ≤ low < high, found {v:?}"),
-            );
-        }
-        let min_ked = match &b.min_ked {
-            Some(k) => {
-                let x = *k.get_ref();
-                if !(0.0..=1.0).contains(&x) {
-                    return self.err(
-                        k.span(),
-                        &format!("bands[{i}].min_ked"),
-                        format!("expected a share from 0 to 1, found {x}"),
-                    );
-                }
-                Some(x)
-            }
-            None => None,
-        };
-        Ok(Band {
-            mode,
-            low_hz: v[0],
-            high_hz: v[1],
-            min_ked,
-        })
     }
 }
