@@ -92,51 +92,9 @@ pub fn solve_complex_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex
 /// (inlined into callers compiled with or without FMA).
 #[inline(always)]
 pub(crate) fn solve_in_place(n: usize, a: &mut [Complex<f64>], b: &mut [Complex<f64>]) -> bool {
-    let at = |a: &[Complex<f64>], i: usize, j: usize| -> Cx<f64> { a[i * n + j].into() };
-    for k in 0..n {
-        let mut p = k;
-        let mut best = at(a, k, k).norm_sqr();
-        for r in k + 1..n {
-            let v = at(a, r, k).norm_sqr();
-            if v > best {
-                best = v;
-                p = r;
-            }
-        }
-        if best == 0.0 {
-            return false;
-        }
-        if p != k {
-            for c in 0..n {
-                a.swap(k * n + c, p * n + c);
-            }
-            b.swap(k, p);
-        }
-        let pivot_inv = at(a, k, k).inv();
-        a[k * n + k] = pivot_inv.into();
-        let (upper, lower) = a.split_at_mut((k + 1) * n);
-        let pivot_row = &upper[k * n..(k + 1) * n];
-        let bk: Cx<f64> = b[k].into();
-        for r in 0..n - k - 1 {
-            let row = &mut lower[r * n..(r + 1) * n];
-            let f = Cx::from(row[k]).mul(pivot_inv);
-            if f.is_zero() {
-                continue;
-            }
-            for c in k + 1..n {
-                row[c] = Cx::from(row[c]).sub_mul(f, pivot_row[c].into()).into();
-            }
-            b[k + 1 + r] = Cx::from(b[k + 1 + r]).sub_mul(f, bk).into();
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s: Cx<f64> = b[k].into();
-        for (c, &bc) in b.iter().enumerate().skip(k + 1) {
-            s = s.sub_mul(at(a, k, c), bc.into());
-        }
-        b[k] = s.mul(at(a, k, k)).into();
-    }
-    true
+    // One right-hand side is the many-column elimination with one column: the same
+    // operations in the same order (the constant 1 folds the column loops away).
+    solve_many(n, a, b, 1)
 }
 
 /// [`solve_complex_in_place`] for `nrhs` right-hand sides at once: `b` is row-major n×nrhs
