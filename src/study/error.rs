@@ -158,6 +158,20 @@ impl Locator<'_> {
         )
     }
 
+    /// A positive, finite number within the magnitude range ([`super::magnitude`]), or a
+    /// located error naming `what` was expected and what was found.
+    pub fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64, StudyError> {
+        let x = *v.get_ref();
+        if !x.is_finite() || x <= 0.0 {
+            let msg = format!("expected a positive finite {what}, found {x}");
+            return Err(self.invalid(v.span(), key, msg));
+        }
+        if let Some(m) = super::magnitude::out_of_range(x, true) {
+            return Err(self.invalid(v.span(), key, format!("{what}: {m}")));
+        }
+        Ok(x)
+    }
+
     /// The damping case called `name`, or a located error listing the cases.
     pub fn case(
         &self,

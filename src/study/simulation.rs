@@ -139,18 +139,7 @@ impl Context<'_> {
     }
 
     fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
-        let x = *v.get_ref();
-        if !x.is_finite() || x <= 0.0 {
-            return self.err(
-                v.span(),
-                key,
-                format!("expected a positive finite {what}, found {x}"),
-            );
-        }
-        if let Some(m) = super::magnitude::out_of_range(x, true) {
-            return self.err(v.span(), key, format!("{what}: {m}"));
-        }
-        Ok(x)
+        self.loc.positive(v, key, what)
     }
 
     fn data_path(&self, file: &Spanned<String>) -> std::path::PathBuf {

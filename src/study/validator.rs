@@ -40,18 +40,7 @@ impl Validator<'_> {
     }
 
     pub(super) fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
-        let x = *v.get_ref();
-        if !x.is_finite() || x <= 0.0 {
-            return self.err(
-                span(v),
-                key,
-                format!("expected a positive finite {what}, found {x}"),
-            );
-        }
-        if let Some(m) = out_of_range(x, true) {
-            return self.err(span(v), key, format!("{what}: {m}"));
-        }
-        Ok(x)
+        self.loc.positive(v, key, what)
     }
 
     pub(super) fn non_negative(

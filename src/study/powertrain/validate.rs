@@ -42,18 +42,7 @@ impl Check<'_> {
     }
 
     pub(super) fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Result<f64> {
-        let x = *v.get_ref();
-        if !x.is_finite() || x <= 0.0 {
-            return self.err(
-                v.span(),
-                key,
-                format!("expected a positive finite {what}, found {x}"),
-            );
-        }
-        if let Some(msg) = out_of_range(x, true) {
-            return self.err(v.span(), key, msg);
-        }
-        Ok(x)
+        self.loc.positive(v, key, what)
     }
 
     pub(super) fn numbers(
