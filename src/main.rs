@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use shake::analysis::comfort::Weighting;
+use shake::analysis::comfort::{AccelerationUnit, Weighting};
 use shake::analysis::identify::{Estimator, Settings as IdentifySettings, Treatment};
 use shake::analysis::spectra::Method;
 use shake::commands::linearise::Method as LineariseMethod;
@@ -82,6 +82,26 @@ arg_enum!(
         Wk => Weighting::Wk,
         /// Horizontal.
         Wd => Weighting::Wd,
+    }
+);
+arg_enum!(
+    /// Unit of the acceleration record of `comfort`.
+    AccelerationUnitArg => AccelerationUnit {
+        /// m/s².
+        #[value(name = "m/s2")]
+        MetrePerSecondSquared => AccelerationUnit::MetrePerSecondSquared,
+        /// mm/s².
+        #[value(name = "mm/s2")]
+        MillimetrePerSecondSquared => AccelerationUnit::MillimetrePerSecondSquared,
+        /// Standard gravity, 9.80665 m/s².
+        #[value(name = "g")]
+        StandardGravity => AccelerationUnit::StandardGravity,
+        /// in/s².
+        #[value(name = "in/s2")]
+        InchPerSecondSquared => AccelerationUnit::InchPerSecondSquared,
+        /// ft/s².
+        #[value(name = "ft/s2")]
+        FootPerSecondSquared => AccelerationUnit::FootPerSecondSquared,
     }
 );
 arg_enum!(
@@ -239,9 +259,10 @@ struct ComfortArgs {
     /// wk (vertical) or wd (horizontal).
     #[arg(long, value_enum, ignore_case = true, default_value_t = WeightingArg::Wk)]
     weighting: WeightingArg,
-    /// Units of the acceleration: si (m/s²) or imperial (in/s²).
-    #[arg(long, value_enum, default_value_t = UnitsArg::Si)]
-    units: UnitsArg,
+    /// Unit of the acceleration: m/s2, mm/s2, g, in/s2 or ft/s2. Required unless the column's
+    /// name ends in its unit (`seat_z_in_s2`, `seat_z [in/s²]`, `seat_z (g)`).
+    #[arg(long, value_enum)]
+    units: Option<AccelerationUnitArg>,
     /// Output folder [default: results/<record file stem>/].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -524,7 +545,7 @@ fn main() -> ExitCode {
                 column: a.column.clone(),
                 time_column: Some(a.time_column.clone()),
                 weighting: a.weighting.into(),
-                units: a.units.into(),
+                units: a.units.map(Into::into),
             };
             commands::comfort(&a.record, &options)
         }),

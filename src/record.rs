@@ -79,6 +79,8 @@ pub struct Columns {
     pub values: Vec<Vec<f64>>,
     /// Line number of each row (for messages about a sample).
     pub lines: Vec<usize>,
+    /// Line number of the header row (for messages about a column's name).
+    pub header_line: usize,
 }
 
 /// Read the named columns of `path` (other columns are ignored); at least `min_rows` data
@@ -140,12 +142,14 @@ pub fn parse_columns(
         });
     }
     let (kept, original) = without_comments(text);
+    // Counted once: evaluated per row (an eager `unwrap_or`) it made reading quadratic in rows.
+    let last_line = text.lines().count();
     let file_line = |pos: Option<&csv::Position>| {
         let csv_line = pos.map_or(1, |p| p.line()).max(1);
         original
             .get((csv_line - 1) as usize)
             .copied()
-            .unwrap_or(text.lines().count())
+            .unwrap_or(last_line)
     };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -216,6 +220,7 @@ pub fn parse_columns(
         positions: positions.iter().map(|p| p + 1).collect(),
         values,
         lines,
+        header_line: header_row,
     })
 }
 

@@ -117,7 +117,7 @@ fn unreadable_inputs_are_bad_input() {
     let (f, o) = (folder.to_str().unwrap(), out.to_str().unwrap());
     for args in [
         vec!["modes", f, "--out", o],
-        vec!["comfort", f, "--column", "a", "--units", "si", "--out", o],
+        vec!["comfort", f, "--column", "a", "--units", "m/s2", "--out", o],
         vec!["linearise", f, "--out", o],
         vec!["identify", f, "--force", "f", "--response", "a", "--out", o],
     ] {

@@ -3,10 +3,16 @@
 //! (eq. 3) and the crest factor, from
 //!
 //! * a time history of acceleration at a fixed step ([`time_history_metrics`]), weighted by
-//!   the analogue W(f) applied bin by bin to the zero-padded spectrum of the record (exact
-//!   magnitude and phase at every bin, no bilinear-transform warping, so any sample rate
-//!   works; the padding makes the filtering linear, not circular, for records longer than the
-//!   filter's memory of a few seconds), or
+//!   the analogue W(f) applied bin by bin to the spectrum of the record (exact magnitude and
+//!   phase at every bin, no bilinear-transform warping, so any sample rate works). The
+//!   filtering is circular: the record is taken as one period of the ride, so its end is the
+//!   past its start sees. Filtered from rest instead (zero-padded), a_w carried the filters'
+//!   start-up transient (time constant ≈ 0.56 s at the 0.4 Hz band limit), a fixed deficit in
+//!   mean square and so a bias ∝ 1/T: 20 s of 0.5 Hz under W_d came out 2 % low, 200 s 0.2 %.
+//!   Circularly a periodic record of whole periods gives the steady state at any length, and
+//!   a record that begins and ends at rest (a shock) is still filtered from rest; only the
+//!   jump between the end and the start of a record that is neither leaks, as in any DFT
+//!   analysis. An FFT of any length (rustfft), O(n log n).
 //! * a transfer function times an input spectrum ([`weighted_rms_from_psd`]):
 //!   a_w = √∫ |W(f)·H(f)|² S(f) df, with S the one-sided PSD of the input (force or road
 //!   displacement) and |H| the magnitude of acceleration per unit input (a transfer mobility
@@ -61,13 +67,14 @@ pub struct TimeHistoryMetrics {
 
 impl TimeHistoryMetrics {
     /// MTVV / a_w; above 1.5 the standard asks for the additional methods (§6.3.3).
-    pub fn mtvv_ratio(&self) -> f64 {
-        self.mtvv / self.weighted_rms
+    /// `None` (undefined) for a record whose a_w is 0.
+    pub fn mtvv_ratio(&self) -> Option<f64> {
+        (self.weighted_rms > 0.0).then(|| self.mtvv / self.weighted_rms)
     }
 
-    /// VDV / (a_w·T^¼); above 1.75 likewise (§6.3.3).
-    pub fn vdv_ratio(&self) -> f64 {
-        self.vdv / (self.weighted_rms * self.duration.powf(0.25))
+    /// VDV / (a_w·T^¼); above 1.75 likewise (§6.3.3). `None` (undefined) when a_w is 0.
+    pub fn vdv_ratio(&self) -> Option<f64> {
+        (self.weighted_rms > 0.0).then(|| self.vdv / (self.weighted_rms * self.duration.powf(0.25)))
     }
 }
 
@@ -106,31 +113,25 @@ pub fn weighted_signal(
         });
     }
     let n = samples.len();
-    let m = (2 * n).next_power_of_two();
-    let mut buf: Vec<Complex<f64>> = samples
-        .iter()
-        .map(|&x| Complex::new(x, 0.0))
-        .chain(std::iter::repeat(Complex::new(0.0, 0.0)))
-        .take(m)
-        .collect();
+    let mut buf: Vec<Complex<f64>> = samples.iter().map(|&x| Complex::new(x, 0.0)).collect();
     let mut planner = FftPlanner::new();
-    planner.plan_fft_forward(m).process(&mut buf);
-    let df = 1.0 / (m as f64 * dt);
+    planner.plan_fft_forward(n).process(&mut buf);
+    let df = 1.0 / (n as f64 * dt);
     for (k, b) in buf.iter_mut().enumerate() {
-        let f = if k <= m / 2 {
+        let f = if k <= n / 2 {
             k as f64 * df
         } else {
-            (k as f64 - m as f64) * df
+            (k as f64 - n as f64) * df
         };
         let mut w = weighting.response(f);
-        if k == m / 2 {
+        if 2 * k == n {
             // The Nyquist bin is its own mirror image: only a real factor keeps a_w(t) real.
             w = Complex::new(w.re, 0.0);
         }
         *b *= w;
     }
-    planner.plan_fft_inverse(m).process(&mut buf);
-    Ok(buf[..n].iter().map(|z| z.re / m as f64).collect())
+    planner.plan_fft_inverse(n).process(&mut buf);
+    Ok(buf.iter().map(|z| z.re / n as f64).collect())
 }
 
 /// ISO 2631-1 measures of an acceleration record at fixed step `dt` (s).
@@ -246,8 +247,48 @@ mod tests {
         );
         assert!(m.crest_factor >= 2f64.sqrt() * 0.99 && m.crest_factor < 2f64.sqrt() * 1.05);
         assert!(close(m.unweighted_rms, a / 2f64.sqrt()));
-        assert!(m.mtvv >= m.weighted_rms && m.mtvv_ratio() < 1.1, "{m:?}");
-        assert!((m.vdv_ratio() - (3.0f64 / 8.0).powf(0.25) * 2f64.sqrt()).abs() < 2e-2);
+        assert!(
+            m.mtvv >= m.weighted_rms && m.mtvv_ratio().unwrap() < 1.1,
+            "{m:?}"
+        );
+        assert!((m.vdv_ratio().unwrap() - (3.0f64 / 8.0).powf(0.25) * 2f64.sqrt()).abs() < 2e-2);
+    }
+
+    /// Issue 12, class 3: a_w of a periodic record must not depend on its length. Filtered
+    /// from rest, 20 s of 0.5 Hz under W_d gave 0.835 against |W_d(0.5 Hz)|·rms = 0.853
+    /// (0.851 at 200 s); at any phase it now agrees with the analytic value at both lengths.
+    #[test]
+    fn periodic_record_weighting_does_not_depend_on_its_length() {
+        let (f, fs) = (0.5, 100.0);
+        let exact = Weighting::Wd.magnitude(f) / 2f64.sqrt();
+        for seconds in [20.0, 200.0] {
+            for phase in [0.0, 0.5 * PI, 1.0] {
+                let x: Vec<f64> = (0..(fs * seconds) as usize)
+                    .map(|i| (2.0 * PI * f * i as f64 / fs + phase).sin())
+                    .collect();
+                let m = time_history_metrics(&x, 1.0 / fs, Weighting::Wd).unwrap();
+                let rel = (m.weighted_rms - exact) / exact;
+                assert!(
+                    rel.abs() < 1e-3,
+                    "{seconds} s, phase {phase}: {m:?} vs {exact}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_record_at_rest_first_is_filtered_from_rest() {
+        // Zeros, a pulse at 20 s, zeros: what precedes the pulse stays at rest, up to the
+        // slowly decaying non-causal tail of a response cut off at Nyquist (the bin-sampled
+        // analogue W): 5e-5 of the peak just before the pulse, 4e-6 at 10 s before it.
+        let mut x = vec![0.0; 4000];
+        for (i, v) in x.iter_mut().enumerate().skip(2000).take(50) {
+            *v = (PI * (i - 2000) as f64 / 50.0).sin();
+        }
+        let aw = weighted_signal(&x, 0.01, Weighting::Wk).unwrap();
+        let peak = aw.iter().fold(0.0f64, |p, v| p.max(v.abs()));
+        let before = aw[..1000].iter().fold(0.0f64, |p, v| p.max(v.abs()));
+        assert!(before < 1e-5 * peak, "{before} vs {peak}");
     }
 
     #[test]

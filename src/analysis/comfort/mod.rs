@@ -4,6 +4,8 @@
 //!   filters.
 //! * [`iso2631`]: weighted r.m.s., MTVV, VDV and crest factor from an acceleration record, and
 //!   weighted r.m.s. from a transfer function and an input PSD.
+//! * [`acceleration_unit`]: the unit a record states, converted to the standard's m/s².
+//! * [`reaction`]: the comfort reactions of ISO 2631-1 Annex C beside a_w.
 //! * [`classic`]: the criteria of the thesis's survey (§1.3.1): Janeway, Dieckmann, Sperling.
 //!
 //! ```
@@ -17,11 +19,15 @@
 //!
 //! Neighbours: uses nothing else in the crate; used by `commands::comfort`.
 
+pub mod acceleration_unit;
 pub mod classic;
 pub mod iso2631;
+pub mod reaction;
 pub mod weighting;
 
+pub use acceleration_unit::AccelerationUnit;
 pub use iso2631::{
     time_history_metrics, weighted_rms_from_psd, weighted_signal, ComfortError, TimeHistoryMetrics,
 };
+pub use reaction::{comfort_reaction_text, comfort_reactions, ReactionBand};
 pub use weighting::{Weighting, WeightingParameters};
