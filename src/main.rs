@@ -232,6 +232,10 @@ struct IdentifyArgs {
     /// Zero-padding factor of the FFT.
     #[arg(long, default_value_t = 4, value_parser = clap::value_parser!(u32).range(1..=64))]
     pad: u32,
+    /// Frequencies where the force spectrum is below this fraction of its peak in the band are
+    /// flagged `low_force` in frf.csv and left out of plots and peaks (0 keeps all).
+    #[arg(long, default_value_t = shake::analysis::identify::MIN_FORCE_FRACTION)]
+    min_force_fraction: f64,
     /// Study whose model transfer mobility is drawn over the measured one.
     #[arg(long)]
     study: Option<PathBuf>,
@@ -378,6 +382,7 @@ fn identify(args: &IdentifyArgs) -> ExitCode {
             exponential_tau: args.exp_window,
             band: args.band,
             pad: args.pad as usize,
+            min_force_fraction: args.min_force_fraction,
         },
         name: args.name.clone(),
         case: args.case.clone(),

@@ -243,8 +243,10 @@ fn h1_resists_response_noise_and_h2_resists_force_noise() {
         mean_magnitude_error(&study, "v3_10", &h2, body),
     );
     assert!(e1.abs() < 0.05 && e2 > 2.0 * e1.abs(), "H1 {e1}, H2 {e2}");
-    let mean_coherence =
-        |e: &Estimate| e.coherence[body].iter().sum::<f64>() / e.coherence[body].len() as f64;
+    let mean_coherence = |e: &Estimate| {
+        let g = &e.coherence.as_ref().expect("several records")[body];
+        g.iter().sum::<f64>() / g.len() as f64
+    };
     assert!(mean_coherence(&h1) < 0.99, "noise lowers the coherence");
     // Noise on the load cell: H2 stays unbiased, H1 reads low (G_ff carries the noise).
     let recs = noisy(&clean, 16, 3.0, 0.0);
@@ -254,9 +256,10 @@ fn h1_resists_response_noise_and_h2_resists_force_noise() {
         mean_magnitude_error(&study, "v3_10", &h2, body),
     );
     assert!(e2.abs() < 0.05 && e1 < -2.0 * e2.abs(), "H1 {e1}, H2 {e2}");
-    // One clean record: coherence is 1 by construction.
+    // One clean record: |G_fy|²/(G_ff G_yy) is 1 by construction, so it is undefined (issue 12,
+    // class 4), not reported as 1.
     let one = run(&[channels(&clean, "clean")], Estimator::H1);
-    assert!(one.coherence[body].iter().all(|g| (g - 1.0).abs() < 1e-9));
+    assert!(one.coherence.is_none());
 }
 
 #[test]

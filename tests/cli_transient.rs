@@ -57,6 +57,101 @@ fn drop_test_simulated_then_identified_against_the_model() {
     assert!(svg.contains("model: full") && svg.contains("measured"));
 }
 
+/// Issue 12, class 4: the drop test's 0.05 s rise puts a zero of the force spectrum at 30 Hz,
+/// the default band's end, where Y/F gave |H| = 1.2e7 and an 11-decade plot, silently; and one
+/// record's coherence was written as 1.
+#[test]
+fn identify_flags_the_force_zero_of_the_drop_test_and_leaves_coherence_undefined() {
+    let dir = common::scratch_dir("cli_drop_low_force");
+    let run = optimise(&[
+        "simulate",
+        "studies/hillman_minx_1968.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let csv = dir.join("simulation.csv");
+    let id = dir.join("id");
+    let run = optimise(&[
+        "identify",
+        csv.to_str().unwrap(),
+        "--force",
+        "force",
+        "--response",
+        "body_z",
+        "--out",
+        id.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    for text in [&run.stderr, &run.stdout] {
+        assert!(
+            text.contains("below 1e-3 of its peak") && text.contains("30.000 Hz"),
+            "{text}"
+        );
+    }
+    assert!(run.stdout.contains("coherence undefined (one record)"));
+    let mut r = csv::Reader::from_path(id.join("frf.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (f, m, g, low) = (
+        col("frequency_hz"),
+        col("magnitude"),
+        col("coherence"),
+        col("low_force"),
+    );
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.unwrap()).collect();
+    let flagged: Vec<f64> = rows
+        .iter()
+        .filter(|x| &x[low] == "true")
+        .map(|x| x[f].parse().unwrap())
+        .collect();
+    assert!(
+        !flagged.is_empty() && flagged.iter().all(|&x| x > 29.0),
+        "{flagged:?}"
+    );
+    assert!(
+        rows.iter().all(|x| x[g].is_empty()),
+        "one record: no coherence"
+    );
+    // What is kept is the measured mobility, of the model's order (≈ 0.6 at the body peak).
+    let kept_max = rows
+        .iter()
+        .filter(|x| &x[low] == "false")
+        .map(|x| x[m].parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    assert!(kept_max < 1.0, "{kept_max}");
+    let peaks = std::fs::read_to_string(id.join("peaks.csv")).unwrap();
+    assert!(
+        !peaks
+            .lines()
+            .skip(1)
+            .any(|l| l.contains(",29.") || l.contains(",30,")),
+        "{peaks}"
+    );
+    let svg = std::fs::read_to_string(id.join("identify_body_z.svg")).unwrap();
+    assert!(svg.contains("low-force frequencies not drawn"));
+    // --min-force-fraction is checked like every option.
+    let bad = dir.join("bad");
+    let args = [
+        "identify",
+        csv.to_str().unwrap(),
+        "--force",
+        "force",
+        "--response",
+        "body_z",
+        "--min-force-fraction",
+        "2",
+        "--out",
+        bad.to_str().unwrap(),
+    ];
+    assert_refused(
+        "fraction",
+        &args,
+        &bad,
+        &["--min-force-fraction", "found 2"],
+    );
+}
+
 #[test]
 fn road_study_runs() {
     let dir = common::scratch_dir("cli_road");

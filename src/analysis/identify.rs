@@ -70,6 +70,9 @@ pub struct Settings {
     pub band: (f64, f64),
     /// Zero-padding factor (the FFT length is the next power of two ≥ pad × samples).
     pub pad: usize,
+    /// Bins where the force spectrum |F| is below this fraction of its peak in the band are
+    /// flagged: H = Y/F there is noise over nearly nothing (default [`MIN_FORCE_FRACTION`]).
+    pub min_force_fraction: f64,
 }
 
 impl Default for Settings {
@@ -83,9 +86,16 @@ impl Default for Settings {
             exponential_tau: None,
             band: (0.0, 30.0),
             pad: 4,
+            min_force_fraction: MIN_FORCE_FRACTION,
         }
     }
 }
+
+/// Default of [`Settings::min_force_fraction`]: 1e-3 of the force spectrum's peak (−60 dB),
+/// about the dynamic range of a load cell and its 16-bit recorder; below it the ratio Y/F
+/// divides by the noise floor (the drop test's 0.05 s rise puts a zero of F at 30 Hz, where
+/// it gave |H| = 1.2e7).
+pub const MIN_FORCE_FRACTION: f64 = 1e-3;
 
 /// A force ending above this fraction of its peak is a step (auto treatment).
 pub const STEP_FRACTION: f64 = 0.1;
@@ -112,8 +122,12 @@ pub struct Estimate {
     pub frequencies_hz: Vec<f64>,
     /// Per response channel, H at each frequency.
     pub h: Vec<Vec<Complex<f64>>>,
-    /// Per response channel, γ² at each frequency.
-    pub coherence: Vec<Vec<f64>>,
+    /// Per response channel, γ² at each frequency; `None` for one record, where
+    /// |G_fy|²/(G_ff G_yy) = 1 identically and says nothing about noise (undefined).
+    pub coherence: Option<Vec<Vec<f64>>>,
+    /// Per frequency, whether the force spectrum there is below
+    /// [`Settings::min_force_fraction`] of its peak (H not measured).
+    pub low_force: Vec<bool>,
     /// Per record, whether it was treated as a step.
     pub stepped: Vec<bool>,
     /// Things the user should know (sampling rule, truncation), one line each.
@@ -329,16 +343,63 @@ pub fn identify(records: &[Channels], s: &Settings) -> Result<Estimate, Identify
         stepped.push(spectra.add(r, s, dt, &mut transform, &mut warnings)?);
     }
     let (h, coherence) = spectra.estimate(s.estimator);
+    let frequencies_hz: Vec<f64> = bins
+        .iter()
+        .map(|&k| bin_omega(k, len, dt) / (2.0 * PI))
+        .collect();
+    let low_force = low_force_bins(&spectra.g_ff, s.min_force_fraction);
+    if let Some(w) = low_force_warning(&frequencies_hz, &low_force, s.min_force_fraction) {
+        warnings.push(w);
+    }
     Ok(Estimate {
-        frequencies_hz: bins
-            .iter()
-            .map(|&k| bin_omega(k, len, dt) / (2.0 * PI))
-            .collect(),
+        frequencies_hz,
         h,
-        coherence,
+        coherence: (records.len() > 1).then_some(coherence),
+        low_force,
         stepped,
         warnings,
     })
+}
+
+/// Bins whose force amplitude √G_ff is below `fraction` of its largest in the band.
+fn low_force_bins(g_ff: &[f64], fraction: f64) -> Vec<bool> {
+    let peak = g_ff.iter().fold(0.0f64, |m, &g| m.max(g)).sqrt();
+    g_ff.iter().map(|&g| g.sqrt() < fraction * peak).collect()
+}
+
+/// The warning for flagged bins: how many, and the frequency ranges they form.
+pub fn low_force_warning(f: &[f64], low: &[bool], fraction: f64) -> Option<String> {
+    let count = low.iter().filter(|&&l| l).count();
+    if count == 0 {
+        return None;
+    }
+    let mut ranges = Vec::new();
+    let mut i = 0;
+    while i < low.len() {
+        if low[i] {
+            let start = i;
+            while i + 1 < low.len() && low[i + 1] {
+                i += 1;
+            }
+            ranges.push(if start == i {
+                format!("{:.3} Hz", f[i])
+            } else {
+                format!("{:.3}–{:.3} Hz", f[start], f[i])
+            });
+        }
+        i += 1;
+    }
+    let shown = ranges.len().min(5);
+    let more = if ranges.len() > shown {
+        format!(" and {} more ranges", ranges.len() - shown)
+    } else {
+        String::new()
+    };
+    Some(format!(
+        "the force spectrum is below {fraction:e} of its peak (--min-force-fraction) at {count} of {} frequencies ({}{more}): the transfer mobility is not measured there; flagged `low_force` in frf.csv, left out of the plots and peaks",
+        low.len(),
+        ranges[..shown].join(", ")
+    ))
 }
 
 /// A resonance read off an identified transfer mobility.

@@ -16,7 +16,8 @@ use nalgebra::Complex;
 
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::identify::{
-    half_power_peaks, identify as estimate, Channels, Estimate, Estimator, IdentifiedPeak, Settings,
+    half_power_peaks, identify as estimate, low_force_warning, Channels, Estimate, Estimator,
+    IdentifiedPeak, Settings,
 };
 use crate::record::read_columns;
 use crate::report::svg::{render_line_plot, LinePlot, Series};
@@ -87,6 +88,12 @@ fn check_settings(s: &Settings) -> Result<(), JobError> {
         return Err(JobError::Argument(format!(
             "--band: expected 0 ≤ START < STOP, found {}:{}",
             s.band.0, s.band.1
+        )));
+    }
+    let fraction = s.min_force_fraction;
+    if !(fraction.is_finite() && (0.0..1.0).contains(&fraction)) {
+        return Err(JobError::Argument(format!(
+            "--min-force-fraction: expected a fraction of the force spectrum's peak, 0 ≤ value < 1 (0 keeps every bin), found {fraction}"
         )));
     }
     if let Some(tau) = s.exponential_tau {
@@ -223,15 +230,20 @@ pub fn run(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Identified, 
         (_, Estimator::H1) => "h1",
         (_, Estimator::H2) => "h2",
     };
+    let kept: Vec<usize> = (0..est.frequencies_hz.len())
+        .filter(|&k| !est.low_force[k])
+        .collect();
+    let kept_f: Vec<f64> = kept.iter().map(|&k| est.frequencies_hz[k]).collect();
     let mut responses = Vec::with_capacity(opts.responses.len());
     for (o, r) in opts.responses.iter().enumerate() {
+        let kept_h: Vec<Complex<f64>> = kept.iter().map(|&k| est.h[o][k]).collect();
         let model = match (study, outputs[o]) {
             (Some(st), Some(i)) => model_curves(st, i, &cases, &est.frequencies_hz)?,
             _ => Vec::new(),
         };
         responses.push(IdentifiedResponse {
             label: r.output.clone().unwrap_or_else(|| r.column.clone()),
-            peaks: half_power_peaks(&est.frequencies_hz, &est.h[o], s.exponential_tau),
+            peaks: half_power_peaks(&kept_f, &kept_h, s.exponential_tau),
             model,
         });
     }
@@ -249,7 +261,8 @@ pub fn identify(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Artifac
     render(&run(opts, study)?, &opts.settings)
 }
 
-/// frf.csv: every response at every frequency, with coherence.
+/// frf.csv: every response at every frequency, with coherence (empty where undefined: one
+/// record) and the `low_force` flag.
 fn frf_table(id: &Identified) -> Table {
     let est = &id.estimate;
     let mut frf = Table::new(&[
@@ -260,6 +273,7 @@ fn frf_table(id: &Identified) -> Table {
         "phase_deg",
         "coherence",
         "estimator",
+        "low_force",
     ]);
     for (o, r) in id.responses.iter().enumerate() {
         for (k, &f) in est.frequencies_hz.iter().enumerate() {
@@ -270,8 +284,11 @@ fn frf_table(id: &Identified) -> Table {
                 num(f),
                 num(h.norm()),
                 num(h.arg().to_degrees()),
-                num(est.coherence[o][k]),
+                est.coherence
+                    .as_ref()
+                    .map_or_else(String::new, |g| num(g[o][k])),
                 id.estimator.into(),
+                est.low_force[k].to_string(),
             ]);
         }
     }
@@ -333,7 +350,9 @@ fn response_plot(id: &Identified, o: usize, tau: Option<f64>) -> Result<String, 
             .frequencies_hz
             .iter()
             .zip(&est.h[o])
-            .map(|(&f, h)| (f, h.norm()))
+            .zip(&est.low_force)
+            .filter(|(_, &low)| !low)
+            .map(|((&f, h), _)| (f, h.norm()))
             .collect(),
     }];
     for (case, curve) in &r.model {
@@ -343,10 +362,14 @@ fn response_plot(id: &Identified, o: usize, tau: Option<f64>) -> Result<String, 
         });
     }
     let label = &r.label;
-    let title = match tau {
+    let mut title = match tau {
         Some(tau) => format!("{label}: identified transfer mobility (exponential window τ = {tau} s adds 1/(τω) to each damping ratio)"),
         None => format!("{label}: identified transfer mobility"),
     };
+    let dropped = est.low_force.iter().filter(|&&l| l).count();
+    if dropped > 0 {
+        title.push_str(&format!(" ({dropped} low-force frequencies not drawn)"));
+    }
     Ok(render_line_plot(&LinePlot::frequency_response(
         &title,
         &format!("|{label}| per unit force"),
@@ -387,14 +410,22 @@ pub fn render(id: &Identified, s: &Settings) -> Result<Artifacts, JobError> {
         })
         .collect();
     out.console = format!(
-        "identified {} response(s) from {} record(s): {}; {} frequencies in {}–{} Hz\n{}",
+        "identified {} response(s) from {} record(s): {}; {} frequencies in {}–{} Hz{}\n{}",
         id.responses.len(),
         id.records.len(),
         treated.join(", "),
         est.frequencies_hz.len(),
         s.band.0,
         s.band.1,
+        if est.coherence.is_none() {
+            "; coherence undefined (one record)"
+        } else {
+            ""
+        },
         console.to_text()
     );
+    if let Some(w) = low_force_warning(&est.frequencies_hz, &est.low_force, s.min_force_fraction) {
+        out.console.push_str(&format!("note: {w}\n"));
+    }
     Ok(out)
 }
