@@ -93,3 +93,19 @@ fn bad_road_input_is_located() {
         assert!(err.contains(expect) && err.contains("road.toml:"), "{err}");
     }
 }
+
+/// Issue 12, class 2: without `band_hz` a weighted_rms measure took the objective's 10–20 Hz
+/// default; it now takes ISO 2631-1's 0.5–80 Hz (W_k, W_d), and gives the same a_w as the
+/// shipped study, which states that band.
+#[test]
+fn weighted_rms_defaults_to_the_standards_band() {
+    let text = common::replaced_once(
+        SHIPPED,
+        "band_hz = [0.5, 80]          # ISO 2631-1's band for health and comfort\n",
+        "",
+    );
+    let s = Study::from_str(Path::new("road.toml"), &text).unwrap();
+    let band = s.optimisation.as_ref().unwrap().objective.measure.band_hz;
+    assert_eq!(band, (0.5, 80.0));
+    assert_eq!(objective_at(&text, 5.0), objective_at(SHIPPED, 5.0));
+}

@@ -81,6 +81,9 @@ impl Context<'_> {
         let band_hz = match &m.band_hz {
             Some(b) => self.band(b, &format!("{key}.band_hz"))?,
             None if order_band.is_some() => order_band.unwrap_or_default(),
+            // ISO 2631-1 §6.4.2 (health, comfort): 0.5–80 Hz for W_k and W_d, not the
+            // thesis's 10–20 Hz shake band (issue 12, class 2).
+            None if kind == MeasureKind::WeightedRms => (0.5, 80.0),
             None if objective => (10.0, 20.0),
             None => return self.err(0..0, key, "missing field `band_hz`"),
         };
