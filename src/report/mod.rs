@@ -59,6 +59,21 @@ pub enum WriteError {
         /// Cause.
         source: std::io::Error,
     },
+    /// A file would carry a non-finite number (`inf`, `NaN`): a quantity the job should have
+    /// refused or reported as undefined. An internal error; nothing is written.
+    #[error(
+        "internal error: `{name}` line {line} would contain the non-finite number `{token}`; \
+         nothing was written (a quantity overflowed that should have been refused as out of \
+         range or reported as undefined; please report it with the input)"
+    )]
+    NonFinite {
+        /// The file name.
+        name: String,
+        /// 1-based line of the first such number.
+        line: usize,
+        /// The text found.
+        token: String,
+    },
     /// A file could not be written (disk full …).
     #[error("{}: {source}", path.display())]
     File {
@@ -74,7 +89,7 @@ impl WriteError {
     pub fn exit_code(&self) -> u8 {
         match self {
             WriteError::Name { .. } | WriteError::Folder { .. } => 2,
-            WriteError::File { .. } => 1,
+            WriteError::File { .. } | WriteError::NonFinite { .. } => 1,
         }
     }
 }
@@ -109,12 +124,46 @@ fn check_names(dir: &Path, artifacts: &Artifacts) -> Result<(), WriteError> {
     Ok(())
 }
 
+/// How Rust (and C, Python) print non-finite numbers; as a whole word in a written file each
+/// is a number that overflowed or a 0/0 (`-inf%`, `NaN`).
+const NON_FINITE_WORDS: [&str; 4] = ["inf", "NaN", "infinity", "Infinity"];
+
+/// The first non-finite number in a text artifact: (1-based line, the word).
+pub fn first_non_finite(contents: &[u8]) -> Option<(usize, String)> {
+    let text = String::from_utf8_lossy(contents);
+    for (i, line) in text.lines().enumerate() {
+        let word = line
+            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .find(|w| NON_FINITE_WORDS.contains(w));
+        if let Some(w) = word {
+            return Some((i + 1, w.to_string()));
+        }
+    }
+    None
+}
+
+/// No artifact carries a non-finite number: the one guard every table, report and plot
+/// passes, whichever formatting produced it.
+fn check_finite(artifacts: &Artifacts) -> Result<(), WriteError> {
+    for (name, contents) in &artifacts.files {
+        if let Some((line, token)) = first_non_finite(contents) {
+            return Err(WriteError::NonFinite {
+                name: name.clone(),
+                line,
+                token,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Create `dir` and write every artifact into it. Each file is first written beside its place
 /// under a temporary name; only when all are written are they renamed into place, so a failure
 /// part-way (a full disk) leaves neither half a file nor half a report — and a folder this call
 /// created is removed again.
 pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>, WriteError> {
     check_names(dir, artifacts)?;
+    check_finite(artifacts)?;
     let created = !dir.exists();
     std::fs::create_dir_all(dir).map_err(|source| WriteError::Folder {
         path: dir.to_path_buf(),
@@ -159,5 +208,39 @@ pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>
             }
             Err(e)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::table::{num, Table};
+
+    #[test]
+    fn a_non_finite_number_is_refused_and_nothing_is_written() {
+        let dir = std::env::temp_dir().join(format!("shake_nonfinite_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for bad in [f64::INFINITY, f64::NEG_INFINITY] {
+            let mut t = Table::new(&["name", "value"]);
+            t.push(vec!["ok".into(), num(1.0)]);
+            t.push(vec!["bad".into(), num(bad)]);
+            let mut a = Artifacts::default();
+            a.file("fine.csv", "x\n1\n");
+            a.file("t.csv", t.to_csv());
+            let e = write_artifacts(&dir, &a).unwrap_err();
+            assert!(matches!(&e, WriteError::NonFinite { name, line: 3, .. } if name == "t.csv"));
+            assert_eq!(e.exit_code(), 1);
+            assert!(!dir.exists());
+        }
+        // Formatted by hand (a percentage) it is caught just the same; prose is not.
+        assert_eq!(
+            first_non_finite(b"| a | -inf% |\n").map(|x| x.1),
+            Some("inf".to_string())
+        );
+        assert_eq!(first_non_finite(b"a\nNaN%\n").map(|x| x.0), Some(2));
+        assert_eq!(
+            first_non_finite(b"infinite information, info 1e300\n"),
+            None
+        );
     }
 }

@@ -80,7 +80,10 @@ impl Table {
     }
 }
 
-/// Full-precision number for CSV (shortest text that reads back to the same f64).
+/// Full-precision number for CSV (shortest text that reads back to the same f64). NaN, the
+/// crate's "undefined", is an empty cell; ±∞ prints as `inf`, which
+/// [`crate::report::write_artifacts`] refuses to write (an internal error: no file ever
+/// carries an overflowed number).
 pub fn num(x: f64) -> String {
     if x.is_finite() {
         format!("{x}")

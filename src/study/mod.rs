@@ -95,6 +95,7 @@ use crate::analysis::decoupled::{BouncePitchEstimate, DecoupledEstimate};
 pub(crate) use error::Locator;
 pub use error::StudyError;
 pub use grid::FrequencyGrid;
+pub use magnitude::MAGNITUDE_RANGE;
 pub use shake_sections::{
     Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };

@@ -1,11 +1,12 @@
 //! The command-line form of a linearisation: one characteristic file and its options.
 //!
-//! Neighbours: uses `analysis::linearise`, `report`, `units`.
+//! Neighbours: uses `analysis::linearise`, `report`, `study` (the magnitude range), `units`.
 
 use std::path::Path;
 
 use crate::analysis::linearise::Installation;
 use crate::report::Artifacts;
+use crate::study::MAGNITUDE_RANGE;
 use crate::units::UnitSystem;
 
 use super::{
@@ -53,7 +54,10 @@ impl LineariseOptions {
     }
 }
 
+/// A number option: finite, ≥ 0 (> 0 if `positive`), and, unless 0, inside the magnitudes a
+/// study's numbers may have (past them δ·2√(k m) and A/K² overflow to infinity).
 fn checked(name: &str, v: Option<f64>, positive: bool) -> Result<Option<f64>, JobError> {
+    let (lo, hi) = MAGNITUDE_RANGE;
     match v {
         Some(x) if !x.is_finite() || x < 0.0 || (positive && x == 0.0) => {
             Err(JobError::Argument(format!(
@@ -61,6 +65,9 @@ fn checked(name: &str, v: Option<f64>, positive: bool) -> Result<Option<f64>, Jo
                 if positive { "> 0" } else { "≥ 0" }
             )))
         }
+        Some(x) if x != 0.0 && !(lo..=hi).contains(&x) => Err(JobError::Argument(format!(
+            "--{name}: out of range: expected a magnitude from {lo:e} up to {hi:e}, found {x:e}"
+        ))),
         other => Ok(other),
     }
 }

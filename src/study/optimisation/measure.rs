@@ -125,6 +125,15 @@ impl Context<'_> {
             );
         };
         let metre = 1.0 / self.units.to_si().length;
+        // A speed of 1e-300 km/h passes "positive and finite" but S(f) ∝ 1/v overflows.
+        for v in [&r.speed_kmh, &r.speed_mph].into_iter().flatten() {
+            let x = *v.get_ref();
+            if let Some(message) =
+                crate::study::magnitude::out_of_range(x, true).filter(|_| x > 0.0)
+            {
+                return self.err(span(v), key, message);
+            }
+        }
         let speed = match (&r.speed_kmh, &r.speed_mph) {
             (Some(v), None) if *v.get_ref() > 0.0 && v.get_ref().is_finite() => {
                 v.get_ref() / 3.6 * metre

@@ -117,6 +117,11 @@ impl Context<'_> {
                 "bounds must be finite",
             );
         }
+        for (x, at, bound) in [(lower, &v.lower, "lower"), (upper, &v.upper, "upper")] {
+            if let Some(message) = crate::study::magnitude::out_of_range(x, false) {
+                return self.err(span(at), &format!("{key}.{bound}"), message);
+            }
+        }
         if lower >= upper {
             return self.err(
                 span(&v.lower),
@@ -169,7 +174,12 @@ impl Context<'_> {
             None => None,
         };
         let as_built = match &v.as_built {
-            Some(a) if a.get_ref().is_finite() => Some(*a.get_ref()),
+            Some(a) if a.get_ref().is_finite() => {
+                if let Some(message) = crate::study::magnitude::out_of_range(*a.get_ref(), false) {
+                    return self.err(span(a), &format!("{key}.as_built"), message);
+                }
+                Some(*a.get_ref())
+            }
             Some(a) => {
                 return self.err(
                     span(a),
