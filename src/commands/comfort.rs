@@ -244,21 +244,34 @@ fn measures(
         ),
     ));
     if unit != si {
-        let back = 1.0 / unit.to_metres_per_second_squared();
-        for (name, v, _) in &accelerations {
-            rows.push((
+        rows.extend(in_record_unit(&accelerations, m.vdv, unit));
+    }
+    rows
+}
+
+/// The acceleration measures and VDV (given in m/s²) again in the record's own unit.
+fn in_record_unit(
+    accelerations: &[(&str, f64, String)],
+    vdv: f64,
+    unit: AccelerationUnit,
+) -> Vec<Row> {
+    let back = 1.0 / unit.to_metres_per_second_squared();
+    let mut rows: Vec<Row> = accelerations
+        .iter()
+        .map(|(name, v, _)| {
+            (
                 format!("{name}_record_unit"),
                 Some(v * back),
                 unit.label().into(),
                 format!("{name} in the record's unit"),
-            ));
-        }
-        rows.push((
-            "vdv_record_unit".into(),
-            Some(m.vdv * back),
-            unit.vdv_label(),
-            "vdv in the record's unit".into(),
-        ));
-    }
+            )
+        })
+        .collect();
+    rows.push((
+        "vdv_record_unit".into(),
+        Some(vdv * back),
+        unit.vdv_label(),
+        "vdv in the record's unit".into(),
+    ));
     rows
 }
