@@ -69,6 +69,7 @@
 //! `commands::mounts`, `commands::reproduction`, `commands::shake_summary`, `commands::simulate`,
 //! `commands::summary`, `commandses`, `optimise::design`, `optimise::evaluate`.
 
+pub mod band;
 mod error;
 pub mod grid;
 mod magnitude;

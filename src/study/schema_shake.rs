@@ -107,7 +107,7 @@ pub struct MobilityReductionSpec {
 pub struct ReductionRowSpec {
     pub mode: String,
     /// A fixed band [lo, hi] Hz …
-    pub band_hz: Option<Spanned<Vec<f64>>>,
+    pub band_hz: Option<Spanned<super::band::BandHz>>,
     /// … or the band ±`relative_band` around the undamped mode with the largest share of
     /// this DOF.
     pub dof: Option<Spanned<String>>,

@@ -196,19 +196,17 @@ impl Validator<'_> {
                         );
                     }
                     let v = b.get_ref();
-                    if v.len() != 2
-                        || !v[0].is_finite()
-                        || !v[1].is_finite()
-                        || v[0] <= 0.0
-                        || v[1] <= v[0]
-                    {
+                    if !v.lo.is_finite() || !v.hi.is_finite() || v.lo <= 0.0 || v.hi <= v.lo {
                         return self.err(
                             span(b),
                             &format!("{rkey}.band_hz"),
-                            format!("expected [lo, hi] with 0 < lo < hi, found {v:?}"),
+                            format!(
+                                "expected [lo, hi] with 0 < lo < hi, found [{}, {}]",
+                                v.lo, v.hi
+                            ),
                         );
                     }
-                    ReductionBand::Fixed(v[0], v[1])
+                    ReductionBand::Fixed(v.lo, v.hi)
                 }
                 (None, Some(d)) => {
                     self.dof_ref(model, d, &format!("{rkey}.dof"))?;

@@ -12,6 +12,7 @@ use std::ops::Range;
 
 use toml::Spanned;
 
+use super::band::BandHz;
 use super::error::{Locator, StudyError};
 use super::grid::check_band;
 use crate::analysis::decoupled::DecoupledEstimate;
@@ -100,8 +101,8 @@ impl Context<'_> {
         self.loc.case(self.cases, name, key)
     }
 
-    pub(super) fn band(&self, b: &Spanned<[f64; 2]>, key: &str) -> Result<(f64, f64)> {
-        let [lo, hi] = *b.get_ref();
+    pub(super) fn band(&self, b: &Spanned<BandHz>, key: &str) -> Result<(f64, f64)> {
+        let BandHz { lo, hi } = *b.get_ref();
         check_band(lo, hi).or_else(|m| self.err(span(b), key, m))?;
         Ok((lo, hi))
     }

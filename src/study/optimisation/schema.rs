@@ -113,7 +113,7 @@ pub(crate) struct VariableSpec {
 pub(crate) struct MeasureSpec {
     pub(crate) output: Option<Spanned<String>>,
     pub(crate) measure: Option<Spanned<MeasureKindSpec>>,
-    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    pub(crate) band_hz: Option<Spanned<crate::study::band::BandHz>>,
     #[serde(default)]
     pub(crate) normalise: Option<Spanned<String>>,
     /// For `measure = "weighted_rms"`: ISO 2631-1 weighting, `wk` (default) or `wd`.
@@ -148,7 +148,7 @@ pub(crate) struct ConstraintSpec {
     pub(crate) connectors: Vec<Spanned<String>>,
     pub(crate) output: Option<Spanned<String>>,
     pub(crate) estimate: Option<Spanned<String>>,
-    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    pub(crate) band_hz: Option<Spanned<crate::study::band::BandHz>>,
     pub(crate) limit: Option<Spanned<f64>>,
     pub(crate) min: Option<Spanned<f64>>,
     pub(crate) max: Option<Spanned<f64>>,
