@@ -103,6 +103,18 @@ arg_enum!(
     }
 );
 
+arg_enum!(
+    /// Study template of `init`.
+    TemplateArg => commands::init::Template {
+        /// Six-DOF pitch-plane car (thesis fig. 3.1).
+        SixDof => commands::init::Template::SixDof,
+        /// One corner (fig. A.3.1).
+        QuarterCar => commands::init::Template::QuarterCar,
+        /// Six-DOF car with body bending (§5.2).
+        Shake => commands::init::Template::Shake,
+    }
+);
+
 #[derive(Parser)]
 #[command(
     name = "optimise",
@@ -172,6 +184,22 @@ enum Command {
     /// ISO 2631-1 weighted r.m.s., MTVV, VDV and crest factor of one acceleration column of a
     /// fixed-step record → comfort.csv.
     Comfort(ComfortArgs),
+    /// Write a commented study to start from (refuses an existing file without --force).
+    Init {
+        /// Where to write the study (TOML).
+        path: PathBuf,
+        /// six-dof, quarter-car or shake.
+        #[arg(long, value_enum, default_value_t = TemplateArg::SixDof)]
+        template: TemplateArg,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Validate a study (every key, name and range, the model's restraint) and write nothing.
+    Check {
+        /// Study file (TOML).
+        study: PathBuf,
+    },
 }
 
 #[derive(clap::Args)]
@@ -516,6 +544,30 @@ fn main() -> ExitCode {
             )
         }),
         Command::Identify(args) => identify(args),
+        Command::Init {
+            path,
+            template,
+            force,
+        } => match commands::init::init(path, (*template).into(), *force) {
+            Ok(()) => {
+                say(&format!("wrote {}\n", path.display()));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                tell("error", &e);
+                ExitCode::from(2)
+            }
+        },
+        Command::Check { study } => match commands::check(study) {
+            Ok(line) => {
+                say(&format!("{line}\n"));
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                tell("error", &e);
+                ExitCode::from(2)
+            }
+        },
         Command::Linearise(a) => run_on_file(&a.input, a.out.as_ref(), || {
             commands::linearise::run(&a.input, &a.options())
         }),

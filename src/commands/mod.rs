@@ -8,10 +8,12 @@
 //! plots from the result and never calls back into a solver. Errors are one [`JobError`], a
 //! variant per cause, each with its exit code.
 
+mod check;
 mod comfort;
 mod compare;
 mod frf;
 mod identify;
+pub mod init;
 pub mod linearise;
 mod modes;
 mod mounts;
@@ -21,6 +23,7 @@ mod shake_summary;
 mod simulate;
 mod summary;
 
+pub use check::check;
 pub use comfort::{comfort, ComfortOptions};
 pub use frf::frf;
 pub use identify::{identify, IdentifyOptions, ResponseColumn};

@@ -79,6 +79,8 @@ pub struct StudySection {
     pub notes: Vec<String>,
     /// A rigid-body study of the same car, compared against in summary and frf.
     pub rigid_counterpart: Option<Spanned<String>>,
+    /// The marker of the as-built design in plots (`"as built (thesis)"` for the thesis car).
+    pub as_built_label: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]

@@ -100,6 +100,26 @@ impl Validator<'_> {
         Ok(s.clone())
     }
 
+    /// `[study] as_built_label`: a short one-line label (≤ 64 characters), default "as built".
+    pub(super) fn as_built_label(&self) -> Result<String> {
+        let Some(label) = &self.file.study.as_built_label else {
+            return Ok("as built".to_string());
+        };
+        let s = label.get_ref().trim();
+        let n = s.chars().count();
+        if n == 0 || n > MAX_NAME_CHARS || s.chars().any(char::is_control) {
+            return self.err(
+                span(label),
+                "study.as_built_label",
+                format!(
+                    "expected a one-line label of 1 to {MAX_NAME_CHARS} characters, found {:?}",
+                    label.get_ref()
+                ),
+            );
+        }
+        Ok(s.to_string())
+    }
+
     pub(super) fn unique(
         &self,
         seen: &mut HashSet<String>,

@@ -69,7 +69,7 @@ fn carpet_files(r: &MountsRun, c: &CarpetRun) -> Result<(Vec<u8>, String), JobEr
         (
             c.as_built_unit.0,
             c.as_built_unit.1,
-            "as built (thesis)".to_string(),
+            r.study.as_built_label.clone(),
         ),
     ];
     let title = format!(
@@ -116,7 +116,7 @@ fn pareto_files(r: &MountsRun, p: &ParetoRun) -> Result<(Vec<u8>, String), JobEr
         });
     }
     for (x, label) in [
-        (&r.as_built.x, "as built (thesis)"),
+        (&r.as_built.x, study.as_built_label.as_str()),
         (&r.best().x, "optimum"),
     ] {
         if let Some(a) = find(x) {

@@ -1,0 +1,94 @@
+//! `optimise init PATH [--template six-dof|quarter-car|shake] [--force]`: write a commented
+//! study to start a new car from. Each template is one of the shipped studies with the
+//! thesis's comparison figures (`[[seeds]]`, `[[derived]]`, the Table 5.1/5.2 and A.2.6/A.4
+//! sections) and the link to another file left out, so it stands alone wherever it is
+//! written; a test holds that each builds the same model as its shipped study and passes
+//! `check`. An existing file is never overwritten without `--force`.
+//!
+//! Neighbours: uses nothing else in the crate; used by `main.rs`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The studies `init` can start from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Template {
+    /// The six-DOF pitch-plane car of thesis fig. 3.1 (`studies/hillman_minx_1968.toml`).
+    SixDof,
+    /// One corner, fig. A.3.1 (`studies/quarter_car_a3.toml`).
+    QuarterCar,
+    /// The six-DOF car with body bending, §5.2 (`studies/hillman_minx_1968_shake.toml`).
+    Shake,
+}
+
+impl Template {
+    /// Every template, in the order `--help` lists them.
+    pub const ALL: [Template; 3] = [Template::SixDof, Template::QuarterCar, Template::Shake];
+
+    /// The study text written.
+    pub fn text(self) -> &'static str {
+        match self {
+            Template::SixDof => include_str!("templates/six_dof.toml"),
+            Template::QuarterCar => include_str!("templates/quarter_car.toml"),
+            Template::Shake => include_str!("templates/shake.toml"),
+        }
+    }
+
+    /// The shipped study the template comes from (relative to the repository).
+    pub fn source(self) -> &'static str {
+        match self {
+            Template::SixDof => "studies/hillman_minx_1968.toml",
+            Template::QuarterCar => "studies/quarter_car_a3.toml",
+            Template::Shake => "studies/hillman_minx_1968_shake.toml",
+        }
+    }
+}
+
+/// Why `init` wrote nothing (every cause is exit 2: the path is the user's input).
+#[derive(Debug, thiserror::Error)]
+pub enum InitError {
+    /// The file is there and `--force` was not given.
+    #[error("{0}: already exists; choose another path or pass --force to overwrite it")]
+    Exists(PathBuf),
+    /// The file could not be written (no such folder, no permission …).
+    #[error("{path}: cannot write the study: {source}")]
+    Write {
+        /// The path asked for.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+}
+
+/// Write `template` to `path`: a new file only, unless `force`. With `force` the text goes to a
+/// temporary file beside `path` first and is renamed over it, so a failing disk never leaves a
+/// half-written study.
+pub fn init(path: &Path, template: Template, force: bool) -> Result<(), InitError> {
+    let io = |source| InitError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    if !force {
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+            .map_err(|e| match e.kind() {
+                std::io::ErrorKind::AlreadyExists => InitError::Exists(path.to_path_buf()),
+                _ => io(e),
+            })?;
+        return f.write_all(template.text().as_bytes()).map_err(|e| {
+            let _ = std::fs::remove_file(path);
+            io(e)
+        });
+    }
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".init-tmp");
+    let tmp = PathBuf::from(tmp);
+    std::fs::write(&tmp, template.text())
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            io(e)
+        })
+}
