@@ -155,9 +155,12 @@ pub fn parse_columns(
         row,
         message,
     };
-    let header_record = reader
-        .headers()
-        .map_err(|e| shape(file_line(None), format!("cannot read the header row: {e}")))?;
+    let header_record = reader.headers().map_err(|e| {
+        shape(
+            file_line(None),
+            format!("cannot read the header row: {}", csv_cause(&e)),
+        )
+    })?;
     let header_row = file_line(header_record.position());
     let header: Vec<String> = header_record.iter().map(str::to_string).collect();
     let positions = column_positions(path, &header, header_row, names)?;
@@ -167,7 +170,11 @@ pub fn parse_columns(
         let rec = rec.map_err(|e| {
             shape(
                 file_line(e.position()),
-                format!("not a CSV row of {} fields: {e}", header.len()),
+                format!(
+                    "not a CSV row of {} fields: {}",
+                    header.len(),
+                    csv_cause(&e)
+                ),
             )
         })?;
         let row = file_line(rec.position());
@@ -217,6 +224,19 @@ pub fn parse_columns(
         values,
         lines,
     })
+}
+
+/// What the csv reader found wrong, without its own record and line numbers: those count the
+/// text after comment lines are dropped, so they would contradict the file line given.
+fn csv_cause(e: &csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths {
+            expected_len, len, ..
+        } => format!("found {len} fields, expected {expected_len} as in the header"),
+        csv::ErrorKind::Utf8 { err, .. } => format!("invalid UTF-8 in field {}", err.field() + 1),
+        csv::ErrorKind::Io(err) => err.to_string(),
+        _ => "the row cannot be read as CSV".to_string(),
+    }
 }
 
 /// 0-based position of each of `names` in `header`.

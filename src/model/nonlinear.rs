@@ -64,6 +64,22 @@ impl DamperCurve {
         })
     }
 
+    /// The steepest segment, bump or rebound: (ΔF/Δv, v at its start, v at its end). Its
+    /// rate over the lightest mass it moves sets the explicit integrator's step.
+    pub fn steepest_rate(&self) -> (f64, f64, f64) {
+        let mut best = (0.0, 0.0, 0.0);
+        for i in 1..self.velocity.len() {
+            let dv = self.velocity[i] - self.velocity[i - 1];
+            for f in [&self.bump, &self.rebound] {
+                let rate = (f[i] - f[i - 1]).abs() / dv;
+                if rate > best.0 {
+                    best = (rate, self.velocity[i - 1], self.velocity[i]);
+                }
+            }
+        }
+        best
+    }
+
     /// Connector force (tension positive) at relative velocity ḋ.
     pub fn force(&self, d_dot: f64) -> f64 {
         let v = d_dot.abs();

@@ -55,6 +55,21 @@ pub enum StudyError {
     /// A data file the study names (damper curve, force history, road profile) is bad.
     #[error(transparent)]
     Data(#[from] crate::record::RecordError),
+    /// A data file named at a key of the study is bad: both places are given, the study's
+    /// line and key first, then the data file's own line and column.
+    #[error("{path}:{line}:{column}: `{key}` names a data file that cannot be used: {source}")]
+    DataAt {
+        /// The study path.
+        path: PathBuf,
+        /// 1-based line of the file name in the study.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// Dotted key that names the file.
+        key: String,
+        /// What is wrong in the data file (its path, line and column).
+        source: crate::record::RecordError,
+    },
     /// The study is well formed but its model cannot be solved.
     #[error("{path}: {message}")]
     Model {
@@ -120,6 +135,23 @@ impl Locator<'_> {
                 ),
             )
         })
+    }
+
+    /// A [`StudyError::DataAt`]: the data file named at `span` (`key`) is bad.
+    pub fn data_file(
+        &self,
+        span: Range<usize>,
+        key: &str,
+        source: crate::record::RecordError,
+    ) -> StudyError {
+        let (line, column) = self.line_column(span.start);
+        StudyError::DataAt {
+            path: self.path.to_path_buf(),
+            line,
+            column,
+            key: key.to_string(),
+            source,
+        }
     }
 
     /// The body called `name`, or a located error listing the bodies.
@@ -223,6 +255,32 @@ impl Locator<'_> {
         ] {
             message = message.replace(rust, words);
         }
+        if message.is_empty() {
+            // The parser explains nothing when the text ends after `key =`.
+            message = "expected a value after `=` (a number, a quoted string, an array or a \
+                       table), found nothing"
+                .to_string();
+        }
+        let missing = message
+            .strip_prefix("missing field `")
+            .and_then(|m| m.strip_suffix('`'))
+            .map(str::to_string);
+        // The parser gives the file's top level no span (or an empty one at 0).
+        let top_level = err.span().is_none_or(|s| s.is_empty() && s.start == 0);
+        match (start, missing) {
+            (_, Some(section)) if top_level => {
+                message = format!(
+                    "the file has no `[{section}]` section (or `{section} = …` key), which is \
+                     required; see docs/reference.md"
+                );
+            }
+            (Some(s), Some(_)) => {
+                if let Some(header) = self.header_on_line(s) {
+                    message = format!("{header}: {message}");
+                }
+            }
+            _ => {}
+        }
         if let Some(key) = start.and_then(|s| self.key_on_line(s)) {
             if !message.contains(&format!("`{key}`")) {
                 message = format!("`{key}`: {message}");
@@ -234,6 +292,15 @@ impl Locator<'_> {
             column,
             message,
         }
+    }
+
+    /// The `[table]` or `[[array]]` header of the line holding byte offset `at`, if it is one.
+    fn header_on_line(&self, at: usize) -> Option<String> {
+        let at = at.min(self.src.len());
+        let line_start = self.src[..at].rfind('\n').map_or(0, |i| i + 1);
+        let line_end = self.src[at..].find('\n').map_or(self.src.len(), |i| at + i);
+        let line = self.src[line_start..line_end].split('#').next()?.trim();
+        (line.starts_with('[') && line.ends_with(']')).then(|| format!("`{line}`"))
     }
 
     /// The key of a `key = value` line holding byte offset `at`, if the offset is in the value.

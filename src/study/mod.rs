@@ -70,11 +70,13 @@
 //! `commands::summary`, `commandses`, `optimise::design`, `optimise::evaluate`.
 
 pub mod band;
+mod duplicates;
 mod error;
 pub mod grid;
 mod magnitude;
 pub mod optimisation;
 pub mod powertrain;
+mod restraint;
 mod schema;
 mod schema_shake;
 mod shake_sections;
@@ -163,6 +165,8 @@ pub struct Study {
     pub shake: ShakeSections,
     /// A rigid-body study of the same car (`[study] rigid_counterpart`), for comparisons.
     pub rigid_counterpart: Option<Box<Study>>,
+    /// How plots mark the as-built design (`[study] as_built_label`, default "as built").
+    pub as_built_label: String,
     /// The `[simulation]` section, for `optimise simulate`.
     pub simulation: Option<Simulation>,
 }

@@ -19,8 +19,9 @@ use crate::model::nonlinear::{
     RoadInput, RoadSurface, Simulation, SpeedTable, TransientInput,
 };
 use crate::model::{Attachment, DampingCase, Network, Probe, Quantity};
-use crate::record::read_columns;
 use crate::units::UnitSystem;
+
+mod data_files;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -235,8 +236,7 @@ impl Context<'_> {
                 let f = f.get_ref();
                 let t = f.time_column.as_deref().unwrap_or("time");
                 let p = f.force_column.as_deref().unwrap_or("force");
-                let cols = read_columns(&self.data_path(&f.file), &[t, p], 2)?;
-                cols.ascending(0)?;
+                let cols = self.data_columns(&f.file, "simulation.force_history.file", &[t, p])?;
                 TransientInput::Force(History {
                     x: cols.values[0].clone(),
                     y: cols.values[1].clone(),
@@ -315,6 +315,9 @@ impl Context<'_> {
                 self.to_ground(&l.name, &format!("{key}.lift_off"))?;
             }
             let curve = self.damping_curve(l, &key)?;
+            if let (Some(c), Some(file)) = (&curve, &l.damping_curve) {
+                self.curve_within_step_limit(c, j, file, &format!("{key}.damping_curve"))?;
+            }
             let friction = self.friction(l, &key)?;
             let speed_damping = match &l.speed_damping {
                 Some(sd) => Some(self.speed_table(sd, &format!("{key}.speed_damping"))?),
@@ -342,9 +345,11 @@ impl Context<'_> {
     fn damping_curve(&self, l: &LawSpec, key: &str) -> Result<Option<DamperCurve>> {
         Ok(match &l.damping_curve {
             Some(file) => {
-                let cols =
-                    read_columns(&self.data_path(file), &["velocity", "bump", "rebound"], 2)?;
-                cols.ascending(0)?;
+                let cols = self.data_columns(
+                    file,
+                    &format!("{key}.damping_curve"),
+                    &["velocity", "bump", "rebound"],
+                )?;
                 let c = DamperCurve::new(
                     cols.values[0].clone(),
                     cols.values[1].clone(),
@@ -493,8 +498,11 @@ impl Context<'_> {
                         "a seed only applies to an iso8608_class road",
                     );
                 }
-                let cols = read_columns(&self.data_path(file), &["distance", "height"], 2)?;
-                cols.ascending(0)?;
+                let cols = self.data_columns(
+                    file,
+                    "simulation.road.profile_file",
+                    &["distance", "height"],
+                )?;
                 RoadSurface::Profile(History {
                     x: cols.values[0].clone(),
                     y: cols.values[1].clone(),

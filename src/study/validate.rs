@@ -21,6 +21,7 @@ use crate::model::{DampingCase, Network};
 pub(super) fn parse(path: &Path, src: &str) -> Result<Study> {
     let loc = Locator { path, src };
     let file: StudyFile = toml::from_str(src).map_err(|e| loc.syntax(&e))?;
+    super::duplicates::refuse_duplicates(&loc)?;
     Validator { loc: &loc, file }.run()
 }
 
@@ -96,6 +97,7 @@ impl Validator<'_> {
             ),
             None => None,
         };
+        self.restrained(&network)?;
         Ok(Study {
             path: self.loc.path.to_path_buf(),
             name: self.file.study.name.clone(),
@@ -117,6 +119,7 @@ impl Validator<'_> {
             den_hartog,
             shake,
             rigid_counterpart: self.rigid_counterpart()?,
+            as_built_label: self.as_built_label()?,
             simulation,
         })
     }

@@ -24,6 +24,7 @@ const MAX_RPM_POINTS: i64 = 10_000;
 pub(super) fn parse(path: &Path, src: &str) -> Result<PowertrainStudy> {
     let loc = Locator { path, src };
     let file: PowertrainFile = toml::from_str(src).map_err(|e| loc.syntax(&e))?;
+    crate::study::duplicates::refuse_duplicates(&loc)?;
     Check { loc: &loc }.run(&file)
 }
 
