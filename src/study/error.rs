@@ -67,8 +67,9 @@ pub enum StudyError {
         column: usize,
         /// Dotted key that names the file.
         key: String,
-        /// What is wrong in the data file (its path, line and column).
-        source: crate::record::RecordError,
+        /// What is wrong in the data file (its path, line and column); boxed, as it is the
+        /// largest of the variants.
+        source: Box<crate::record::RecordError>,
     },
     /// The study is well formed but its model cannot be solved.
     #[error("{path}: {message}")]
@@ -150,7 +151,7 @@ impl Locator<'_> {
             line,
             column,
             key: key.to_string(),
-            source,
+            source: Box::new(source),
         }
     }
 
