@@ -297,10 +297,17 @@ fn truncated_records_and_coarse_sampling_are_reported() {
         band: (0.0, 106.0),
         ..settings()
     };
-    assert!(identify(&[channels(&long, "drop")], &ok)
-        .unwrap()
-        .warnings
-        .is_empty());
+    let warnings = identify(&[channels(&long, "drop")], &ok).unwrap().warnings;
+    assert!(
+        !warnings.iter().any(|w| w.contains("3.6.1(7)")),
+        "{warnings:?}"
+    );
+    // Up to 106 Hz the band holds zeros of the 0.05 s rise's force spectrum: flagged (issue 12,
+    // class 4), the only warning left.
+    assert!(
+        warnings.len() == 1 && warnings[0].contains("below 1e-3 of its peak"),
+        "{warnings:?}"
+    );
 }
 
 #[test]
