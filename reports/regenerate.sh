@@ -10,7 +10,8 @@ bin=target/release/optimise
 run() { "$bin" "$@" > /dev/null; }
 for s in hillman_minx_1968 hillman_minx_1968_shake quarter_car_a3 shake_absorber_a4; do
   rm -rf "reports/$s"
-  for c in modes summary frf mounts; do run "$c" "studies/$s.toml" --out "reports/$s"; done
+  # frf before summary: summary.md links the FRF plots, and summary.html inlines them.
+  for c in modes frf summary mounts; do run "$c" "studies/$s.toml" --out "reports/$s"; done
 done
 rm -rf reports/hillman_minx_1968_drop
 run simulate studies/hillman_minx_1968.toml --out reports/hillman_minx_1968_drop

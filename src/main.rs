@@ -147,6 +147,10 @@ enum Command {
         /// Only this load case (`excitation` is [excitation]) [default: every load case].
         #[arg(long)]
         load_case: Option<String>,
+        /// frf.csv holds the dense curve the plots draw (the grid merged with 200 log-spaced
+        /// points per decade) instead of the grid's points only.
+        #[arg(long)]
+        dense: bool,
     },
     /// Time-domain response to the study's [simulation] input (drop test, force history,
     /// road) → simulation.csv, simulation_<channel>.svg.
@@ -435,15 +439,35 @@ fn tell(kind: &str, text: &dyn std::fmt::Display) {
     let _ = writeln!(std::io::stderr().lock(), "{kind}: {text}");
 }
 
+/// The settings table of the HTML reports: the command line (program by its name, not its
+/// path), the study file it names, the version and rayon's thread count.
+fn run_settings() -> shake::report::html::RunSettings {
+    let args: Vec<String> = std::env::args_os()
+        .skip(1)
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    let study = args.iter().find(|a| a.ends_with(".toml")).cloned();
+    shake::report::html::RunSettings {
+        command_line: std::iter::once("optimise".to_string())
+            .chain(args)
+            .collect::<Vec<_>>()
+            .join(" "),
+        study,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        threads: rayon::current_num_threads(),
+    }
+}
+
 /// Write a job's files (nothing when it failed), print its console text and warnings.
 fn finish(dir: &Path, result: Result<Artifacts, JobError>) -> ExitCode {
-    let artifacts = match result {
+    let mut artifacts = match result {
         Ok(a) => a,
         Err(e) => {
             tell("error", &e);
             return ExitCode::from(e.exit_code() as u8);
         }
     };
+    artifacts.run = Some(run_settings());
     match write_artifacts(dir, &artifacts) {
         Ok(paths) => {
             for w in &artifacts.warnings {
@@ -497,8 +521,9 @@ fn main() -> ExitCode {
             common,
             grid,
             load_case,
+            dense,
         } => run(common, |s| {
-            commands::frf(s, grid.as_ref(), load_case.as_deref())
+            commands::frf_with(s, grid.as_ref(), load_case.as_deref(), *dense)
         }),
         Command::Simulate {
             common,

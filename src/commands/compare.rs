@@ -78,11 +78,7 @@ pub fn add_overlays(
             "{}: {} against the rigid counterpart",
             study.name, probe.name
         );
-        let y_label = format!(
-            "|{}| per unit force, {}",
-            probe.name,
-            response_unit(study.units, probe)
-        );
+        let y_label = format!("|{}|, {}", probe.name, response_unit(study.units, probe));
         let svg = render_line_plot(&LinePlot::frequency_response(
             &title,
             &y_label,

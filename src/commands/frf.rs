@@ -10,7 +10,7 @@ use crate::analysis::frf::{FrfEngine, LoadShape};
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
 use crate::model::response_unit;
-use crate::report::svg::{render_line_plot, LinePlot, Marker, Series};
+use crate::report::svg::{render_decorated, Decorations, LinePlot, Marker, Series, VerticalLine};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 use crate::study::{FrequencyGrid, Study};
@@ -181,26 +181,38 @@ fn tables(
 }
 
 /// Output `o`'s plot: every case's curve through `plot_f` (`plot_r[case][point][output]`),
-/// each case's largest refined peak marked.
+/// each case's largest refined peak marked, a phase panel under the magnitudes and a dashed
+/// line at each frequency where a case's damping rates switch (`switches`).
 fn output_plot(
     study: &Study,
     o: usize,
     unit: &str,
     results: &[CaseResponse],
-    plot_f: &[f64],
-    plot_r: &[Vec<Vec<Complex<f64>>>],
+    (plot_f, plot_r): (&[f64], &[Vec<Vec<Complex<f64>>>]),
+    switches: &[f64],
 ) -> Result<String, JobError> {
     let probe = &study.outputs[o];
-    let series: Vec<Series> = results
-        .iter()
-        .zip(plot_r)
-        .map(|(r, resp)| Series {
+    let curve =
+        |r: &CaseResponse, resp: &[Vec<Complex<f64>>], part: fn(Complex<f64>) -> f64| Series {
             label: label(study, r),
             points: plot_f
                 .iter()
                 .zip(resp)
-                .map(|(&f, h)| (f, h[o].norm()))
+                .map(|(&f, h)| (f, part(h[o])))
                 .collect(),
+        };
+    let series: Vec<Series> = results
+        .iter()
+        .zip(plot_r)
+        .map(|(r, resp)| curve(r, resp, |h| h.norm()))
+        .collect();
+    let phase: Vec<Series> = results
+        .iter()
+        .zip(plot_r)
+        .map(|(r, resp)| {
+            let mut s = curve(r, resp, |h| h.arg().to_degrees());
+            s.points = broken_at_wraps(&s.points);
+            s
         })
         .collect();
     // Mark each case's largest refined peak: more would crowd the plot.
@@ -217,16 +229,53 @@ fn output_plot(
                 })
         })
         .collect();
+    let lines: Vec<VerticalLine> = switches
+        .iter()
+        .map(|&f| VerticalLine {
+            x: f,
+            // Switching frequencies are typed by the user (`below_hz`): shown as given.
+            label: format!("damping rates switch, {} Hz", (f * 1e3).round() / 1e3),
+        })
+        .collect();
     let title = format!(
         "{}: {} transfer {}",
         study.name,
         probe.name,
         probe.quantity.name()
     );
-    let y_label = format!("|{}| per unit force, {unit}", probe.name);
-    Ok(render_line_plot(&LinePlot::frequency_response(
-        &title, &y_label, &series, &markers,
-    ))?)
+    let y_label = format!("|{}|, {unit}", probe.name);
+    let decorations = Decorations {
+        phase: Some(&phase),
+        lines: &lines,
+    };
+    Ok(render_decorated(
+        &LinePlot::frequency_response(&title, &y_label, &series, &markers),
+        &decorations,
+    )?)
+}
+
+/// Phase points with a NaN between neighbours that jump by more than 180° (a wrap at ±180°),
+/// so the drawn curve breaks there instead of crossing the panel.
+fn broken_at_wraps(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(points.len() + 8);
+    for (i, &p) in points.iter().enumerate() {
+        if i > 0 && (p.1 - points[i - 1].1).abs() > 180.0 {
+            out.push((p.0, f64::NAN));
+        }
+        out.push(p);
+    }
+    out
+}
+
+/// Every frequency where some case's damping rates switch (§3.8.2's 3 Hz), once each.
+fn switching_frequencies(engines: &[FrfEngine]) -> Vec<f64> {
+    let mut f: Vec<f64> = engines
+        .iter()
+        .flat_map(|e| e.switching_frequencies().iter().copied())
+        .collect();
+    f.sort_by(f64::total_cmp);
+    f.dedup();
+    f
 }
 
 /// A curve's label: the case, and the load case when the study has several.
@@ -239,17 +288,32 @@ fn label(study: &Study, r: &CaseResponse) -> String {
 }
 
 /// Run the job on `grid` (the study's when `None`) for the load case named `load_case`
-/// (every load case when `None`).
+/// (every load case when `None`); frf.csv holds the grid's frequencies.
 pub fn frf(
     study: &Study,
     grid: Option<&FrequencyGrid>,
     load_case: Option<&str>,
 ) -> Result<Artifacts, JobError> {
+    frf_with(study, grid, load_case, false)
+}
+
+/// [`frf`], and with `dense` frf.csv holds the curve the plots draw: the grid's frequencies
+/// merged with 200 log-spaced points per decade over their span (`optimise frf --dense`).
+pub fn frf_with(
+    study: &Study,
+    grid: Option<&FrequencyGrid>,
+    load_case: Option<&str>,
+    dense: bool,
+) -> Result<Artifacts, JobError> {
     let loads: Vec<usize> = match load_case {
         Some(name) => vec![study.load_case_named(name).map_err(JobError::Argument)?],
         None => (0..study.load_cases.len()).collect(),
     };
-    let frequencies = grid.unwrap_or(&study.grid).frequencies();
+    let requested = grid.unwrap_or(&study.grid).frequencies();
+    // Plots are drawn through the grid's points and a dense log grid between them, so curves
+    // between coarse samples (the thesis grid has 1 Hz steps over 5–30 Hz) show their peaks.
+    let plot_f = plotting_grid(&requested);
+    let frequencies = if dense { plot_f.clone() } else { requested };
     let results = responses_for(study, &frequencies, &loads)?;
     let units: Vec<String> = study
         .outputs
@@ -260,12 +324,10 @@ pub fn frf(
     let mut out = Artifacts::default();
     out.file("frf.csv", table.to_csv());
     out.file("peaks.csv", peaks.to_csv());
-    // Plots are drawn through the grid's points and a dense log grid between them, so curves
-    // between coarse samples (the thesis grid has 1 Hz steps over 5–30 Hz) show their peaks.
-    let plot_f = plotting_grid(&frequencies);
     let np = study.outputs.len();
     let mut plot_r: Vec<Vec<Vec<Complex<f64>>>> = Vec::with_capacity(results.len());
-    for engine in engines(study, &loads) {
+    let plot_engines = engines(study, &loads);
+    for engine in &plot_engines {
         let sweep = engine.sweep(&plot_f)?;
         for l in 0..loads.len() {
             plot_r.push(
@@ -276,8 +338,9 @@ pub fn frf(
             );
         }
     }
+    let switches = switching_frequencies(&plot_engines);
     for (o, probe) in study.outputs.iter().enumerate() {
-        let svg = output_plot(study, o, &units[o], &results, &plot_f, &plot_r)?;
+        let svg = output_plot(study, o, &units[o], &results, (&plot_f, &plot_r), &switches)?;
         out.file(format!("frf_{}.svg", probe.name), svg);
     }
     super::compare::add_overlays(study, &plot_f, &mut out)?;

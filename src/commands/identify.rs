@@ -65,6 +65,9 @@ pub struct IdentifiedResponse {
     pub peaks: Vec<IdentifiedPeak>,
     /// The model's |H| over the same frequencies, per case: (case name, points).
     pub model: Vec<ModelCurve>,
+    /// Unit of |H|: the study output's response per unit force when the column is a study
+    /// output (the records are then in the study's units), else the records' own units.
+    pub unit: String,
 }
 
 /// Everything `identify` found.
@@ -229,7 +232,12 @@ pub fn run(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Identified, 
             (Some(st), Some(i)) => model_curves(st, i, &cases, &est.frequencies_hz)?,
             _ => Vec::new(),
         };
+        let unit = match (study, outputs[o]) {
+            (Some(st), Some(i)) => crate::model::response_unit(st.units, &st.outputs[i]),
+            _ => format!("{} units per {} unit", r.column, opts.force),
+        };
         responses.push(IdentifiedResponse {
+            unit,
             label: r.output.clone().unwrap_or_else(|| r.column.clone()),
             peaks: half_power_peaks(&est.frequencies_hz, &est.h[o], s.exponential_tau),
             model,
@@ -349,7 +357,7 @@ fn response_plot(id: &Identified, o: usize, tau: Option<f64>) -> Result<String, 
     };
     Ok(render_line_plot(&LinePlot::frequency_response(
         &title,
-        &format!("|{label}| per unit force"),
+        &format!("|{label}|, {}", r.unit),
         &series,
         &[],
     ))?)

@@ -22,7 +22,7 @@ mod simulate;
 mod summary;
 
 pub use comfort::{comfort, ComfortOptions};
-pub use frf::frf;
+pub use frf::{frf, frf_with};
 pub use identify::{identify, IdentifyOptions, ResponseColumn};
 pub use modes::modes;
 pub use mounts::mounts;

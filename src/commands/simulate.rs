@@ -1,13 +1,15 @@
 //! `optimise simulate`: the time-domain response of the study's model to the input of its
 //! `[simulation]` section (§4.1.2.1 drop test, a force history, or a road at speed, §8.1) →
-//! simulation.csv and time-history plots like figs 4.22–4.28.
+//! simulation.csv and time-history plots like figs 4.22–4.28; a record longer than
+//! [`LONG_RUN_SAMPLES`] is drawn as its running r.m.s. and its amplitude spectrum instead.
 //!
 //! [`run`] applies the command-line overrides and integrates ([`Simulated`], through
 //! [`Study::simulate`] and `analysis::transient`); [`render`] writes the CSV and the plots.
 //!
-//! Neighbours: uses `analysis::road`, `analysis::transient`, `model`, `model::nonlinear`,
+//! Neighbours: uses `analysis::road`, `analysis::spectra`, `analysis::transient`, `model`, `model::nonlinear`,
 //! `report`, `report::svg`, `report::table`, `study`, `units`.
 
+use crate::analysis::spectra::fft_spectrum;
 use crate::analysis::transient::{road_fade_in, TransientRecord};
 use crate::model::nonlinear::{RoadSurface, Simulation, TransientInput};
 use crate::model::Probe;
@@ -197,10 +199,23 @@ fn plots(study: &Study, s: &Simulated) -> Result<Vec<(String, String)>, JobError
             values,
         ));
     }
-    let mut files = Vec::with_capacity(plots.len());
+    let case = &study.cases[sim.case].name;
+    let long = record.time.len() > LONG_RUN_SAMPLES;
+    let mut files = Vec::with_capacity(plots.len() * 2);
     for (name, y_label, values) in plots {
+        if long {
+            files.extend(long_run_plots(
+                &title,
+                case,
+                &name,
+                &y_label,
+                &record.time,
+                values,
+            )?);
+            continue;
+        }
         let series = [Series {
-            label: study.cases[sim.case].name.clone(),
+            label: case.clone(),
             points: record
                 .time
                 .iter()
@@ -220,6 +235,124 @@ fn plots(study: &Study, s: &Simulated) -> Result<Vec<(String, String)>, JobError
         files.push((name, svg));
     }
     Ok(files)
+}
+
+/// Records longer than this many samples (6¼ s at the thesis's 320 Hz) are drawn as a
+/// running r.m.s. and a spectrum: a time history of a long road run is a solid band.
+const LONG_RUN_SAMPLES: usize = 2000;
+/// Window of the running r.m.s., s (ISO 2631-1 §6.3.2's integration time τ = 1 s).
+const RMS_WINDOW_S: f64 = 1.0;
+/// Points drawn of a running r.m.s. or a spectrum, at most.
+const MAX_PLOT_POINTS: usize = 2000;
+
+/// A long record's two plots: `name` with the running r.m.s. (and the whole record's r.m.s.)
+/// against time, and `name`'s `_spectrum.svg` with the one-sided amplitude spectrum.
+fn long_run_plots(
+    title: &str,
+    case: &str,
+    name: &str,
+    y_label: &str,
+    time: &[f64],
+    values: &[f64],
+) -> Result<Vec<(String, String)>, JobError> {
+    let n = values.len();
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let window = ((RMS_WINDOW_S / dt).round() as usize).clamp(1, n);
+    // Running sums of squares: the r.m.s. of the window ending at each sample in O(1).
+    let mut squares = Vec::with_capacity(n + 1);
+    squares.push(0.0);
+    for v in values {
+        squares.push(squares.last().copied().unwrap_or(0.0) + v * v);
+    }
+    let step = n.div_ceil(MAX_PLOT_POINTS).max(1);
+    let running: Vec<(f64, f64)> = (window..=n)
+        .step_by(step)
+        .map(|end| {
+            let ms = (squares[end] - squares[end - window]) / window as f64;
+            (time[end - 1], ms.max(0.0).sqrt())
+        })
+        .collect();
+    let whole = (squares[n] / n as f64).sqrt();
+    let ends = [time[0], time[n - 1]];
+    let series = [
+        Series {
+            label: format!("{case}: running r.m.s. over {RMS_WINDOW_S} s"),
+            points: running,
+        },
+        Series {
+            label: format!("whole record: {}", sig(whole, 4)),
+            points: ends.iter().map(|&t| (t, whole)).collect(),
+        },
+    ];
+    let rms_label = format!("r.m.s. of {y_label}");
+    let rms = render_line_plot(&LinePlot {
+        title,
+        x_label: "time, s",
+        y_label: &rms_label,
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series: &series,
+        markers: &[],
+    })?;
+    let spectrum = [Series {
+        label: case.to_string(),
+        points: amplitude_spectrum(values, dt),
+    }];
+    let amp_label = format!("amplitude of {y_label}");
+    let spec = render_line_plot(&LinePlot {
+        title,
+        x_label: "frequency, Hz",
+        y_label: &amp_label,
+        x_scale: Scale::Log,
+        y_scale: Scale::Log,
+        series: &spectrum,
+        markers: &[],
+    })?;
+    let stem = name.strip_suffix(".svg").unwrap_or(name);
+    Ok(vec![
+        (name.to_string(), rms),
+        (format!("{stem}_spectrum.svg"), spec),
+    ])
+}
+
+/// One-sided amplitude spectrum of the mean-removed record (2|X_k|/N, the amplitude of a
+/// sine at bin k), bins above 0 Hz; more than [`MAX_PLOT_POINTS`] bins are merged into
+/// log-spaced bands, each the r.m.s. of its bins' amplitudes.
+fn amplitude_spectrum(values: &[f64], dt: f64) -> Vec<(f64, f64)> {
+    let n = values.len();
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let centred: Vec<f64> = values.iter().map(|v| v - mean).collect();
+    let mut planner = rustfft::FftPlanner::new();
+    // Scaled by δt: divide by N·δt for the DFT's X_k / N.
+    let bins = fft_spectrum(&centred, dt, n, &mut planner);
+    let df = 1.0 / (n as f64 * dt);
+    let amp: Vec<(f64, f64)> = bins
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, c)| (k as f64 * df, 2.0 * c.norm() / (n as f64 * dt)))
+        .collect();
+    if amp.len() <= MAX_PLOT_POINTS {
+        return amp;
+    }
+    let (lo, hi) = (amp[0].0, amp[amp.len() - 1].0);
+    let bands = MAX_PLOT_POINTS / 2;
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(bands);
+    let mut i = 0;
+    for b in 1..=bands {
+        let edge = lo * (hi / lo).powf(b as f64 / bands as f64);
+        let start = i;
+        while i < amp.len() && amp[i].0 <= edge {
+            i += 1;
+        }
+        if i > start {
+            let band = &amp[start..i];
+            let ms = band.iter().map(|p| p.1 * p.1).sum::<f64>() / band.len() as f64;
+            let f = (band[0].0 * band[band.len() - 1].0).sqrt();
+            out.push((f, ms.sqrt()));
+        }
+    }
+    out
 }
 
 /// The console's summary: each channel's range and how long each tyre left the road.

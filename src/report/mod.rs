@@ -6,6 +6,7 @@
 //! from the crate. `commands` renders its typed results with them.
 
 pub mod carpet;
+pub mod html;
 pub mod markdown;
 pub mod sketch;
 pub mod svg;
@@ -24,6 +25,8 @@ pub struct Artifacts {
     pub unmet_goal: Option<String>,
     /// Warnings for stderr (the job still succeeded).
     pub warnings: Vec<String>,
+    /// How the run was started, for the settings table of each `.html` report.
+    pub run: Option<html::RunSettings>,
 }
 
 impl Artifacts {
@@ -80,9 +83,9 @@ impl WriteError {
 }
 
 /// Every artifact name is one file name of at most [`MAX_FILE_NAME_BYTES`], given once.
-fn check_names(dir: &Path, artifacts: &Artifacts) -> Result<(), WriteError> {
+fn check_names(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), WriteError> {
     let mut seen = std::collections::HashSet::new();
-    for (name, _) in &artifacts.files {
+    for (name, _) in files {
         let why = if name.is_empty() || name == "." || name == ".." {
             Some("expected a file name, found an empty one".to_string())
         } else if name.contains(['/', '\\', '\0']) {
@@ -109,12 +112,43 @@ fn check_names(dir: &Path, artifacts: &Artifacts) -> Result<(), WriteError> {
     Ok(())
 }
 
-/// Create `dir` and write every artifact into it. Each file is first written beside its place
-/// under a temporary name; only when all are written are they renamed into place, so a failure
+/// The `.html` of every `.md` artifact (`report.md` → `report.html`) the job does not write
+/// itself: SVGs it links are taken from the job's own files, else from `dir` (a figure an
+/// earlier command wrote into the same folder).
+fn html_reports(dir: &Path, artifacts: &Artifacts) -> Vec<(String, Vec<u8>)> {
+    let image = |file: &str| -> Option<String> {
+        let own = artifacts.files.iter().find(|(n, _)| n == file);
+        match own {
+            Some((_, bytes)) => String::from_utf8(bytes.clone()).ok(),
+            None if !file.contains(['/', '\\']) => std::fs::read_to_string(dir.join(file)).ok(),
+            None => None,
+        }
+    };
+    artifacts
+        .files
+        .iter()
+        .filter_map(|(name, bytes)| {
+            let stem = name.strip_suffix(".md")?;
+            let html_name = format!("{stem}.html");
+            if artifacts.files.iter().any(|(n, _)| *n == html_name) {
+                return None;
+            }
+            let text = String::from_utf8_lossy(bytes);
+            let html = html::to_html(&text, &image, artifacts.run.as_ref());
+            Some((html_name, html.into_bytes()))
+        })
+        .collect()
+}
+
+/// Create `dir` and write every artifact into it, and beside each markdown report its
+/// self-contained HTML ([`html`]). Each file is first written beside its place under a
+/// temporary name; only when all are written are they renamed into place, so a failure
 /// part-way (a full disk) leaves neither half a file nor half a report — and a folder this call
 /// created is removed again.
 pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>, WriteError> {
-    check_names(dir, artifacts)?;
+    let mut files = artifacts.files.clone();
+    files.extend(html_reports(dir, artifacts));
+    check_names(dir, &files)?;
     let created = !dir.exists();
     std::fs::create_dir_all(dir).map_err(|source| WriteError::Folder {
         path: dir.to_path_buf(),
@@ -122,7 +156,7 @@ pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>
     })?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let mut failure = None;
-    for (name, contents) in &artifacts.files {
+    for (name, contents) in &files {
         let tmp = dir.join(format!(".{name}.tmp"));
         let path = dir.join(name);
         if let Err(source) = std::fs::write(&tmp, contents) {

@@ -6,10 +6,13 @@
 //! logarithmic axes, so each axis can be switched between [`Scale::Linear`]
 //! and [`Scale::Log`] independently.
 //!
-//! Rendering uses plotters' SVG backend without any font feature: the backend
-//! writes `<text>` elements itself and leaves glyph rendering to the viewer,
-//! and plotters' built-in crude text-size estimate is enough for layout. No
-//! system or bundled fonts are needed.
+//! plotters' SVG backend draws the background, caption, grid, axes and tick labels, without
+//! any font feature: it writes `<text>` elements itself and leaves glyph rendering to the
+//! viewer. Its coordinates are whole pixels, so everything that shows data — curves, dashed
+//! lines, the legend, markers and labels — is written by our own layer ([`overlay`]) with
+//! coordinates to 0.01 px, the legend in the emptiest corner and labels placed apart
+//! ([`labels`]). [`render_decorated`] adds a phase panel and vertical marker lines (the FRF
+//! plots' damping-rate switch).
 //!
 //! Neighbours: uses nothing else in the crate; used by `commands`, `commands::compare`,
 //! `commands::frf`, `commands::identify`, `commands::mounts`, `commands::simulate`,
@@ -20,20 +23,22 @@ use std::ops::Range;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use plotters::backend::SVGBackend;
-use plotters::chart::{ChartBuilder, SeriesLabelPosition};
+use plotters::chart::ChartBuilder;
 use plotters::coord::combinators::IntoLogRange;
 use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::drawing::{DrawingArea, IntoDrawingArea};
-use plotters::element::{Circle, EmptyElement, PathElement, Text};
-use plotters::series::LineSeries;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{Color, IntoFont, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
+use plotters::style::{Color, IntoFont, BLACK, WHITE};
 
 mod axes;
+mod frame;
+mod labels;
+mod overlay;
 
 pub use axes::Scale;
 use axes::{axis_range, bounds, drawable, format_tick, split_drawable};
+use frame::Frame;
+pub use frame::PixelBox;
 
 /// Width of the rendered SVG in pixels.
 const WIDTH: u32 = 800;
@@ -43,25 +48,6 @@ const HEIGHT: u32 = 500;
 const FONT: &str = "sans-serif";
 /// Path reported in [`PlotError::Draw`] for in-memory rendering.
 const MEMORY_PATH: &str = "<memory>";
-/// Radius of a marker circle in pixels.
-const MARKER_RADIUS: i32 = 4;
-/// Pixel offset of a marker label from the marker centre, in x and y.
-const MARKER_LABEL_OFFSET: i32 = 6;
-/// Markers closer than this many pixels to the top get their label below.
-const MARKER_LABEL_ROOM: i32 = 24;
-
-/// Series colours, cycled when a plot has more series than entries.
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-];
-
 /// One curve on a plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
@@ -151,6 +137,29 @@ pub enum PlotError {
     },
 }
 
+/// Things drawn on a plot beyond its curves and markers.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Decorations<'a> {
+    /// A phase panel under the chart, on the same x axis: these curves in degrees
+    /// (−180…180), coloured like the chart's series in order. A run of NaN breaks a curve (at
+    /// a ±180° wrap, say).
+    pub phase: Option<&'a [Series]>,
+    /// Vertical dashed lines across the chart (and the phase panel), each labelled at the top.
+    pub lines: &'a [VerticalLine],
+}
+
+/// A labelled vertical dashed line at one abscissa (e.g. where damping rates switch).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VerticalLine {
+    /// Abscissa.
+    pub x: f64,
+    /// Text drawn beside the line's top.
+    pub label: String,
+}
+
+/// Height of the phase panel, px.
+const PHASE_HEIGHT: u32 = 230;
+
 /// Render the plot to an SVG string (800x500 px), so callers can build every
 /// file in memory before writing any.
 ///
@@ -165,6 +174,19 @@ pub enum PlotError {
 /// backend fails or an axis range is too wide to draw (a linear span, or a
 /// log axis's ratio of ends, that overflows `f64`).
 pub fn render_line_plot(plot: &LinePlot) -> Result<String, PlotError> {
+    render_decorated(plot, &Decorations::default())
+}
+
+/// [`render_line_plot`] with a phase panel and vertical lines; with a phase panel the SVG is
+/// [`PHASE_HEIGHT`] px taller.
+///
+/// plotters draws the background, caption, grid, axes and tick labels; curves, lines, the
+/// legend, markers and labels are written by [`overlay`] at sub-pixel precision.
+///
+/// # Errors
+///
+/// As [`render_line_plot`].
+pub fn render_decorated(plot: &LinePlot, decorations: &Decorations) -> Result<String, PlotError> {
     let segments: Vec<Vec<Vec<(f64, f64)>>> = plot
         .series
         .iter()
@@ -189,74 +211,109 @@ pub fn render_line_plot(plot: &LinePlot) -> Result<String, PlotError> {
     };
     let x_range = axis_range(x_min, x_max, plot.x_scale, false, "x").map_err(draw_error)?;
     let y_range = axis_range(y_min, y_max, plot.y_scale, true, "y").map_err(draw_error)?;
-
-    let layers = Layers {
-        plot,
-        segments: &segments,
-        markers: &markers,
-    };
+    let phase: Option<Vec<Vec<Vec<(f64, f64)>>>> = decorations.phase.map(|p| {
+        p.iter()
+            .map(|s| split_drawable(&s.points, plot.x_scale, Scale::Linear))
+            .collect()
+    });
+    let height = HEIGHT + if phase.is_some() { PHASE_HEIGHT } else { 0 };
 
     let mut svg = String::new();
     // plotters unwraps internally in a few places; keep a panic from
     // escaping to the caller even though sanitised ranges should avoid them.
-    let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<(), String> {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        match (plot.x_scale, plot.y_scale) {
-            (Scale::Linear, Scale::Linear) => layers.draw(&root, x_range, y_range)?,
-            (Scale::Linear, Scale::Log) => layers.draw(&root, x_range, y_range.log_scale())?,
-            (Scale::Log, Scale::Linear) => layers.draw(&root, x_range.log_scale(), y_range)?,
-            (Scale::Log, Scale::Log) => {
-                layers.draw(&root, x_range.log_scale(), y_range.log_scale())?
-            }
-        }
-        root.present().map_err(message)
+    let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Vec<Frame>, String> {
+        let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(message)?;
+        let x = (x_range.clone(), plot.x_scale);
+        let mut main = Mesh {
+            caption: Some(plot.title),
+            x_desc: plot.x_label,
+            y_desc: plot.y_label,
+            x: x.clone(),
+            y: (y_range.clone(), plot.y_scale),
+        };
+        let frames = if phase.is_some() {
+            let (top, bottom) = root.split_vertically(HEIGHT);
+            main.x_desc = "";
+            let lower = Mesh {
+                caption: None,
+                x_desc: plot.x_label,
+                y_desc: "phase, degrees",
+                x,
+                y: (-180.0..180.0, Scale::Linear),
+            };
+            vec![main.draw(&top)?, lower.draw(&bottom)?]
+        } else {
+            vec![main.draw(&root)?]
+        };
+        root.present().map_err(message)?;
+        Ok(frames)
     }));
-    match outcome {
-        Ok(Ok(())) => Ok(svg),
-        Ok(Err(msg)) => Err(draw_error(msg)),
-        Err(_) => Err(draw_error("plotting backend panicked")),
+    let frames = match outcome {
+        Ok(Ok(frames)) => frames,
+        Ok(Err(msg)) => return Err(draw_error(msg)),
+        Err(_) => return Err(draw_error("plotting backend panicked")),
+    };
+    let mut layer = overlay::Overlay::new(plot, &frames[0]);
+    layer.lines(decorations.lines, &frames);
+    layer.curves(&segments);
+    if let (Some(curves), Some(frame)) = (&phase, frames.get(1)) {
+        layer.phase_curves(curves, frame);
     }
+    layer.legend_and_markers(&markers);
+    let at = svg.rfind("</svg>").unwrap_or(svg.len());
+    svg.insert_str(at, &layer.finish());
+    Ok(svg)
 }
 
-/// Prepared plot content, independent of the axis coordinate types.
-struct Layers<'p, 'a> {
-    plot: &'p LinePlot<'a>,
-    /// Per series, its unbroken runs of drawable points.
-    segments: &'p [Vec<Vec<(f64, f64)>>],
-    markers: &'p [&'p Marker],
+/// What plotters draws of one chart: caption, grid, axes, tick labels and axis titles.
+struct Mesh<'s> {
+    caption: Option<&'s str>,
+    x_desc: &'s str,
+    y_desc: &'s str,
+    x: (Range<f64>, Scale),
+    y: (Range<f64>, Scale),
 }
 
-impl Layers<'_, '_> {
-    /// Draw caption, mesh, curves, legend and markers onto `root`.
-    fn draw<X, Y>(
+impl Mesh<'_> {
+    /// Draw onto `area`; the plotting area's data → pixel frame.
+    fn draw(&self, area: &DrawingArea<SVGBackend<'_>, Shift>) -> Result<Frame, String> {
+        let (xr, yr) = (self.x.0.clone(), self.y.0.clone());
+        let pixels = match (self.x.1, self.y.1) {
+            (Scale::Linear, Scale::Linear) => self.draw_on(area, xr, yr)?,
+            (Scale::Linear, Scale::Log) => self.draw_on(area, xr, yr.log_scale())?,
+            (Scale::Log, Scale::Linear) => self.draw_on(area, xr.log_scale(), yr)?,
+            (Scale::Log, Scale::Log) => self.draw_on(area, xr.log_scale(), yr.log_scale())?,
+        };
+        Ok(Frame::new(pixels, self.x.clone(), self.y.clone()))
+    }
+
+    fn draw_on<X, Y>(
         &self,
-        root: &DrawingArea<SVGBackend<'_>, Shift>,
+        area: &DrawingArea<SVGBackend<'_>, Shift>,
         x_spec: X,
         y_spec: Y,
-    ) -> Result<(), String>
+    ) -> Result<(Range<i32>, Range<i32>), String>
     where
         X: AsRangedCoord<Value = f64>,
         Y: AsRangedCoord<Value = f64>,
         X::CoordDescType: ValueFormatter<f64>,
         Y::CoordDescType: ValueFormatter<f64>,
     {
-        root.fill(&WHITE).map_err(message)?;
-
-        let mut chart = ChartBuilder::on(root)
-            .caption(
-                self.plot.title,
-                (FONT, caption_size(self.plot.title)).into_font(),
-            )
+        let mut builder = ChartBuilder::on(area);
+        if let Some(title) = self.caption {
+            builder.caption(title, (FONT, caption_size(title)).into_font());
+        }
+        let mut chart = builder
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(75)
             .build_cartesian_2d(x_spec, y_spec)
             .map_err(message)?;
-
         chart
             .configure_mesh()
-            .x_desc(self.plot.x_label)
-            .y_desc(self.plot.y_label)
+            .x_desc(self.x_desc)
+            .y_desc(self.y_desc)
             .axis_desc_style((FONT, 16))
             .label_style((FONT, 13))
             .x_label_formatter(&|v| format_tick(*v))
@@ -265,91 +322,8 @@ impl Layers<'_, '_> {
             .bold_line_style(BLACK.mix(0.2))
             .draw()
             .map_err(message)?;
-
-        let mut labelled = false;
-        for (index, (series, runs)) in self.plot.series.iter().zip(self.segments).enumerate() {
-            let colour = PALETTE[index % PALETTE.len()];
-            let style = ShapeStyle {
-                color: colour.to_rgba(),
-                filled: false,
-                stroke_width: 2,
-            };
-            // The first run (or an empty one, if nothing is drawable) carries
-            // the legend entry so that every series is listed exactly once.
-            let mut runs = runs.iter();
-            let first = runs.next().map(Vec::as_slice).unwrap_or(&[]);
-            let annotation = chart
-                .draw_series(LineSeries::new(first.iter().copied(), style))
-                .map_err(message)?;
-            if !series.label.is_empty() {
-                labelled = true;
-                annotation
-                    .label(series.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-            }
-            for run in runs {
-                chart
-                    .draw_series(LineSeries::new(run.iter().copied(), style))
-                    .map_err(message)?;
-            }
-        }
-
-        if labelled {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .label_font((FONT, 13))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.5))
-                .draw()
-                .map_err(message)?;
-        }
-
-        let marker_style = ShapeStyle {
-            color: BLACK.to_rgba(),
-            filled: false,
-            stroke_width: 2,
-        };
-        let (x_pixels, y_pixels) = chart.plotting_area().get_pixel_range();
-        let elements: Vec<_> = self
-            .markers
-            .iter()
-            .map(|m| {
-                let at = chart.backend_coord(&(m.x, m.y));
-                let ((h_pos, dx), (v_pos, dy)) = label_place(at, &x_pixels, &y_pixels);
-                let style = TextStyle::from((FONT, 13).into_font()).pos(Pos::new(h_pos, v_pos));
-                EmptyElement::at((m.x, m.y))
-                    + Circle::new((0, 0), MARKER_RADIUS, marker_style)
-                    + Text::new(m.label.clone(), (dx, dy), style)
-            })
-            .collect();
-        chart.draw_series(elements).map_err(message)?;
-
-        Ok(())
+        Ok(chart.plotting_area().get_pixel_range())
     }
-}
-
-/// Where a marker's label goes, relative to the marker at pixel `(px, py)`: left of markers
-/// in the right quarter of the plotting area and below markers near its top, so the label
-/// stays inside.
-fn label_place(
-    (px, py): (i32, i32),
-    x_pixels: &Range<i32>,
-    y_pixels: &Range<i32>,
-) -> ((HPos, i32), (VPos, i32)) {
-    let right = px > x_pixels.start + (x_pixels.end - x_pixels.start) * 3 / 4;
-    let top = py < y_pixels.start + MARKER_LABEL_ROOM;
-    let h = if right {
-        (HPos::Right, -MARKER_LABEL_OFFSET)
-    } else {
-        (HPos::Left, MARKER_LABEL_OFFSET)
-    };
-    let v = if top {
-        (VPos::Top, MARKER_LABEL_OFFSET)
-    } else {
-        (VPos::Bottom, -MARKER_LABEL_OFFSET)
-    };
-    (h, v)
 }
 
 /// Stringify a backend error.
