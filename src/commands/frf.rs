@@ -180,6 +180,9 @@ fn tables(
     (table, peaks, console)
 }
 
+/// One case's responses on the plotting grid, `[point][output]`.
+type Sweep = Vec<Vec<Complex<f64>>>;
+
 /// Output `o`'s plot: every case's curve through `plot_f` (`plot_r[case][point][output]`),
 /// each case's largest refined peak marked, a phase panel under the magnitudes and a dashed
 /// line at each frequency where a case's damping rates switch (`switches`).
@@ -188,7 +191,7 @@ fn output_plot(
     o: usize,
     unit: &str,
     results: &[CaseResponse],
-    (plot_f, plot_r): (&[f64], &[Vec<Vec<Complex<f64>>>]),
+    (plot_f, plot_r): (&[f64], &[Sweep]),
     switches: &[f64],
 ) -> Result<String, JobError> {
     let probe = &study.outputs[o];

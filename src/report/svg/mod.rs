@@ -157,6 +157,9 @@ pub struct VerticalLine {
     pub label: String,
 }
 
+/// One series' unbroken runs of drawable points.
+type Runs = Vec<Vec<(f64, f64)>>;
+
 /// Height of the phase panel, px.
 const PHASE_HEIGHT: u32 = 230;
 
@@ -187,7 +190,7 @@ pub fn render_line_plot(plot: &LinePlot) -> Result<String, PlotError> {
 ///
 /// As [`render_line_plot`].
 pub fn render_decorated(plot: &LinePlot, decorations: &Decorations) -> Result<String, PlotError> {
-    let segments: Vec<Vec<Vec<(f64, f64)>>> = plot
+    let segments: Vec<Runs> = plot
         .series
         .iter()
         .map(|s| split_drawable(&s.points, plot.x_scale, plot.y_scale))
@@ -211,7 +214,7 @@ pub fn render_decorated(plot: &LinePlot, decorations: &Decorations) -> Result<St
     };
     let x_range = axis_range(x_min, x_max, plot.x_scale, false, "x").map_err(draw_error)?;
     let y_range = axis_range(y_min, y_max, plot.y_scale, true, "y").map_err(draw_error)?;
-    let phase: Option<Vec<Vec<Vec<(f64, f64)>>>> = decorations.phase.map(|p| {
+    let phase: Option<Vec<Runs>> = decorations.phase.map(|p| {
         p.iter()
             .map(|s| split_drawable(&s.points, plot.x_scale, Scale::Linear))
             .collect()
