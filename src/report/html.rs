@@ -399,7 +399,8 @@ mod tests {
         assert!(html.contains("<thead><tr><th>a</th><th>b</th></tr></thead>"));
         assert!(html.contains("<td>x | y</td>"));
         assert!(html.contains("<ul>\n<li>one</li>\n<li>two</li>\n</ul>"));
-        assert!(html.contains("<svg xmlns"));
+        // Inline, and without the namespace address (HTML5 implies it).
+        assert!(html.contains("<svg><line x1=\"0\"/></svg>"));
         assert!(html.contains("(figure q.svg is not in this folder"));
         assert!(!html.contains("src="));
     }
