@@ -25,7 +25,7 @@ mod summary;
 
 pub use check::check;
 pub use comfort::{comfort, ComfortOptions};
-pub use frf::frf;
+pub use frf::{frf, frf_with};
 pub use identify::{identify, IdentifyOptions, ResponseColumn};
 pub use modes::modes;
 pub use mounts::mounts;
