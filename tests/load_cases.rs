@@ -122,6 +122,7 @@ fn several_load_cases_share_one_factorisation_and_scale_with_frequency() {
             vector: unit.clone() * 2.0,
             reference_hz: 20.0,
             exponent: 2.0,
+            ground: Vec::new(),
         },
     ];
     let engine = FrfEngine::with_loads(&model, &net, &case, &loads, &probes());

@@ -21,7 +21,7 @@ mod general;
 mod shapes;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Probe, RateSchedule};
 use shapes::ForceTerm;
-pub use shapes::LoadShape;
+pub use shapes::{GroundMotion, GroundTerms, LoadShape};
 
 /// Everything needed to evaluate one case's frequency response, assembled once.
 #[derive(Clone, Debug)]
@@ -38,14 +38,17 @@ pub struct FrfEngine {
     load: Vec<f64>,
     /// Every load case's right-hand side, solved together on one factorisation of Z.
     loads: Vec<LoadShape>,
+    /// Per load case, what a road's moved ground ends add (empty for a force or moment).
+    ground: Vec<GroundTerms>,
     /// Output row vectors and derivative orders.
     probes: Vec<(Vec<f64>, u8)>,
     /// Per output, the connectors whose forces it sums (empty for a motion output).
     forces: Vec<Vec<ForceTerm>>,
     /// Dampers on end bushes: b bᵀ row-major and the rate, added to Z per frequency.
     series: Vec<(Vec<f64>, RateSchedule)>,
-    /// True when the SIMD lockstep sweeps apply: one load of constant amplitude, no series
-    /// damper and no force output (their terms are complex functions of ω per point).
+    /// True when the SIMD lockstep sweeps apply: one load of constant amplitude, no road
+    /// input, no series damper and no force output (their terms are complex functions of ω
+    /// per point).
     lockstep: bool,
 }
 

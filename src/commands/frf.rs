@@ -10,6 +10,7 @@ use crate::analysis::frf::{FrfEngine, LoadShape};
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
 use crate::model::response_unit;
+use crate::model::{response_unit_under, LoadPoint};
 use crate::report::svg::{render_line_plot, LinePlot, Marker, Series};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
@@ -95,13 +96,17 @@ fn plotting_grid(frequencies: &[f64]) -> Vec<f64> {
     f
 }
 
+/// Unit of output `o` under the load case of `r`: per unit force, moment or road displacement.
+fn unit_of(study: &Study, r: &CaseResponse, o: usize) -> String {
+    let case = study.load_cases.iter().find(|c| c.name == r.load_case);
+    match case {
+        Some(c) => response_unit_under(study.units, &study.outputs[o], c),
+        None => response_unit(study.units, &study.outputs[o]),
+    }
+}
+
 /// frf.csv, peaks.csv and the console's table of refined peaks.
-fn tables(
-    study: &Study,
-    frequencies: &[f64],
-    results: &[CaseResponse],
-    units: &[String],
-) -> (Table, Table, Table) {
+fn tables(study: &Study, frequencies: &[f64], results: &[CaseResponse]) -> (Table, Table, Table) {
     // The contracted columns, then the unit; a study with [[load_cases]] appends the load
     // case's name (appended, so scripts reading the contracted columns by position still work).
     let with_loads = study.load_cases.len() > 1;
@@ -132,6 +137,7 @@ fn tables(
     };
     for r in results {
         for (o, probe) in study.outputs.iter().enumerate() {
+            let unit = unit_of(study, r, o);
             for (i, &f) in frequencies.iter().enumerate() {
                 let h = r.response[i][o];
                 let mut row = vec![
@@ -140,7 +146,7 @@ fn tables(
                     num(f),
                     num(h.norm()),
                     num(h.arg().to_degrees()),
-                    units[o].clone(),
+                    unit.clone(),
                 ];
                 tail(r, &mut row);
                 table.push(row);
@@ -157,7 +163,7 @@ fn tables(
                     num(p.frequency_hz),
                     num(p.magnitude),
                     num(p.phase_deg),
-                    units[o].clone(),
+                    unit.clone(),
                 ];
                 tail(r, &mut row);
                 row.push(note.into());
@@ -167,7 +173,7 @@ fn tables(
                     probe.name.clone(),
                     sig(p.frequency_hz, 4),
                     sig(p.magnitude, 4),
-                    units[o].clone(),
+                    unit.clone(),
                     note.into(),
                 ];
                 if with_loads {
@@ -185,7 +191,6 @@ fn tables(
 fn output_plot(
     study: &Study,
     o: usize,
-    unit: &str,
     results: &[CaseResponse],
     plot_f: &[f64],
     plot_r: &[Vec<Vec<Complex<f64>>>],
@@ -223,7 +228,28 @@ fn output_plot(
         probe.name,
         probe.quantity.name()
     );
-    let y_label = format!("|{}| per unit force, {unit}", probe.name);
+    // Per unit of each load case: a force, a moment or a road displacement.
+    let mut units: Vec<String> = results.iter().map(|r| unit_of(study, r, o)).collect();
+    units.dedup();
+    let y_label = if units.len() == 1 {
+        let all_forces = results.iter().all(|r| {
+            study
+                .load_cases
+                .iter()
+                .any(|c| c.name == r.load_case && matches!(c.point, LoadPoint::Force(_)))
+        });
+        let per = if all_forces { "force" } else { "load" };
+        format!("|{}| per unit {per}, {}", probe.name, units[0])
+    } else {
+        let mut each: Vec<String> = Vec::new();
+        for r in results {
+            let e = format!("{} ({})", unit_of(study, r, o), r.load_case);
+            if !each.contains(&e) {
+                each.push(e);
+            }
+        }
+        format!("|{}| per unit load, {}", probe.name, each.join(", "))
+    };
     Ok(render_line_plot(&LinePlot::frequency_response(
         &title, &y_label, &series, &markers,
     ))?)
@@ -251,12 +277,7 @@ pub fn frf(
     };
     let frequencies = grid.unwrap_or(&study.grid).frequencies();
     let results = responses_for(study, &frequencies, &loads)?;
-    let units: Vec<String> = study
-        .outputs
-        .iter()
-        .map(|p| response_unit(study.units, p))
-        .collect();
-    let (table, peaks, console) = tables(study, &frequencies, &results, &units);
+    let (table, peaks, console) = tables(study, &frequencies, &results);
     let mut out = Artifacts::default();
     out.file("frf.csv", table.to_csv());
     out.file("peaks.csv", peaks.to_csv());
@@ -277,7 +298,7 @@ pub fn frf(
         }
     }
     for (o, probe) in study.outputs.iter().enumerate() {
-        let svg = output_plot(study, o, &units[o], &results, &plot_f, &plot_r)?;
+        let svg = output_plot(study, o, &results, &plot_f, &plot_r)?;
         out.file(format!("frf_{}.svg", probe.name), svg);
     }
     super::compare::add_overlays(study, &plot_f, &mut out)?;

@@ -23,5 +23,6 @@ pub use network::{
     RateSchedule,
 };
 pub use probe::{
-    response_unit, ConnectorSet, Load, LoadCase, LoadPoint, Probe, ProbeTarget, Quantity,
+    body_end, ground_sign, response_unit, response_unit_under, ConnectorSet, GroundInput, Load,
+    LoadCase, LoadPoint, Probe, ProbeTarget, Quantity, RoadInput,
 };

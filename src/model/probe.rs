@@ -9,6 +9,28 @@ use super::assembly::Model;
 use super::network::{Attachment, Network, RateSchedule};
 use crate::units::UnitSystem;
 
+/// Unit of `probe`'s response under load case `case`: per unit force, per unit moment, or per
+/// unit road displacement (`(in/s²)/in`, `lbf/in`, `in/in`).
+pub fn response_unit_under(units: UnitSystem, probe: &Probe, case: &LoadCase) -> String {
+    let per = match case.point {
+        LoadPoint::Force(_) => return response_unit(units, probe),
+        LoadPoint::Moment(_) => format!("({}·{})", units.force(), units.length()),
+        LoadPoint::Road(_) => units.length().to_string(),
+    };
+    let num = match (probe.quantity, probe.is_rotation()) {
+        (Quantity::Force, _) => units.force().to_string(),
+        (q, rot) => {
+            let what = if rot { "rad" } else { units.length() };
+            match q.order() {
+                0 => what.to_string(),
+                1 => format!("({what}/s)"),
+                _ => format!("({what}/s²)"),
+            }
+        }
+    };
+    format!("{num}/{per}")
+}
+
 /// Unit of `probe`'s response per unit force in `units` (the label of an FRF axis or column).
 pub fn response_unit(units: UnitSystem, probe: &Probe) -> String {
     if probe.quantity == Quantity::Force {
@@ -124,12 +146,65 @@ pub struct Load {
 }
 
 /// Where a load case pushes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum LoadPoint {
     /// A vertical force at an attachment point.
     Force(Attachment),
     /// A pitch moment (positive nose up) on body number `.0`.
     Moment(usize),
+    /// The road: the ground ends of some connectors (the tyres) moved by one profile of unit
+    /// amplitude, each later than the first by its delay (§8.1).
+    Road(RoadInput),
+}
+
+/// One grounded connector whose ground end the road moves, `delay_s` after the first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GroundInput {
+    /// Index into [`Network::connectors`].
+    pub connector: usize,
+    /// τ: how long after the first tyre this one meets the same profile, s (wheelbase/speed
+    /// for the rear tyre, §8.1). The input is u·e^(−iωτ).
+    pub delay_s: f64,
+}
+
+/// A road input per unit road displacement (§8.1: "first at the front tyre/road interface,
+/// and then at the rear tyre/road interface, with [a] time delay, depending upon the forward
+/// speed of the vehicle").
+#[derive(Clone, Debug, PartialEq)]
+pub struct RoadInput {
+    /// The moved ground ends, first tyre first.
+    pub inputs: Vec<GroundInput>,
+    /// Forward speed in the study's length unit per second (0 for a single wheel).
+    pub speed: f64,
+    /// Distance between the first and last tyre, the study's length unit (0 for one wheel).
+    pub wheelbase: f64,
+}
+
+impl RoadInput {
+    /// The input of connector `j`, if the road moves its ground end.
+    pub fn input_of(&self, j: usize) -> Option<&GroundInput> {
+        self.inputs.iter().find(|g| g.connector == j)
+    }
+}
+
+/// Which end of connector `j` is ground: +1 when it is the `to` end (deflection bᵀx − u), −1
+/// when it is the `from` end (bᵀx + u); `None` when neither or both are.
+pub fn ground_sign(network: &Network, j: usize) -> Option<f64> {
+    let c = network.connectors.get(j)?;
+    match (c.a, c.b) {
+        (Attachment::Body { .. }, Attachment::Ground) => Some(1.0),
+        (Attachment::Ground, Attachment::Body { .. }) => Some(-1.0),
+        _ => None,
+    }
+}
+
+/// The end of connector `j` that is not ground, if exactly one end is.
+pub fn body_end(network: &Network, j: usize) -> Option<Attachment> {
+    let c = network.connectors.get(j)?;
+    match ground_sign(network, j)? {
+        s if s > 0.0 => Some(c.a),
+        _ => Some(c.b),
+    }
 }
 
 /// A named harmonic excitation: amplitude `force · (f / reference_hz)^exponent` at `point`
@@ -143,7 +218,8 @@ pub struct LoadCase {
     pub description: String,
     /// Where it pushes.
     pub point: LoadPoint,
-    /// Amplitude at `reference_hz` (force, or moment for [`LoadPoint::Moment`]).
+    /// Amplitude at `reference_hz` (force, or moment for [`LoadPoint::Moment`]; 1 for a
+    /// road, whose responses are per unit road displacement).
     pub force: f64,
     /// Frequency at which the amplitude is `force`, Hz (1 when `exponent` is 0).
     pub reference_hz: f64,
@@ -171,9 +247,12 @@ impl LoadCase {
 impl Model {
     /// Generalised force vector of a unit amplitude of load case `case`.
     pub fn load_case_vector(&self, network: &Network, case: &LoadCase) -> DVector<f64> {
-        match case.point {
-            LoadPoint::Force(at) => self.unit_load_vector(network, at),
-            LoadPoint::Moment(body) => self.unit_moment_vector(network, body),
+        match &case.point {
+            LoadPoint::Force(at) => self.unit_load_vector(network, *at),
+            LoadPoint::Moment(body) => self.unit_moment_vector(network, *body),
+            // The road pushes through the tyres' complex stiffness, a function of frequency:
+            // `analysis::frf::LoadShape` adds it per point.
+            LoadPoint::Road(_) => DVector::zeros(self.size()),
         }
     }
 

@@ -20,7 +20,7 @@
 use nalgebra::{Complex, DMatrix};
 
 use super::problem::{ConstraintKind, MeasureKind};
-use crate::analysis::frf::SingularAt;
+use crate::analysis::frf::{GroundTerms, SingularAt};
 use crate::model::{CaseDamping, DampingCase, Model, Network, Quantity};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator};
@@ -114,7 +114,9 @@ fn dynamic_stiffness_derivative(dj: &MatrixDerivative, f: f64) -> DMatrix<C64> {
 /// H and dH/du_j of probe `probe` at frequency `f` (per unit of its load case). The adjoint:
 /// with H = s·cᵀx, Z x = F, Z y = c (Z symmetric), dH = −s·yᵀ(dZ)x for a motion (s = (iω)^p);
 /// for a force output H = rᵀx with r = Σ k*_j b_j, Z y = r, dH = (dr)ᵀx − yᵀ(dZ)x (dr ≠ 0
-/// when the design changes those connectors). Z includes the dampers on end bushes.
+/// when the design changes those connectors). Z includes the dampers on end bushes. A road
+/// load case adds yᵀ(dF) (its right-hand side is the tyres' k*·u) and the derivative of what
+/// the output reads of the moving ground.
 fn response_gradient(
     ev: &Evaluator,
     a: &Assembled,
@@ -126,9 +128,18 @@ fn response_gradient(
     let z = a.model.dynamic_stiffness(&damping, f);
     let lu = z.lu();
     let shape = a.load_shape(&ev.space.baseline, probe);
-    let amplitude = shape.amplitude(f);
-    let load = shape.vector.map(|v| C64::new(v * amplitude, 0.0));
     let p = &a.probes[probe];
+    let road = |m: &Model, n: &Network, c: &DampingCase| {
+        GroundTerms::new(m, n, &c.rates, &shape, std::slice::from_ref(p))
+    };
+    let ground = road(&a.model, &a.network, &a.case);
+    let rhs = |g: &GroundTerms| {
+        let amplitude = shape.amplitude(f);
+        let mut load = shape.vector.map(|v| C64::new(v * amplitude, 0.0));
+        g.add_rhs(f, |i, v| load[i] += v);
+        load
+    };
+    let load = rhs(&ground);
     let x = lu.solve(&load).ok_or(SingularAt { frequency_hz: f })?;
     let force = p.quantity == Quantity::Force;
     let (row, s) = if force {
@@ -143,16 +154,24 @@ fn response_gradient(
         )
     };
     let y = lu.solve(&row).ok_or(SingularAt { frequency_hz: f })?;
-    let h = s * (row.transpose() * &x)[(0, 0)];
+    let h = s * (row.transpose() * &x)[(0, 0)] + ground.offset(0, f);
     let grads = d
         .iter()
         .map(|dj| {
             let dz = dynamic_stiffness_derivative(dj, f);
-            let adjoint = -s * (y.transpose() * dz * &x)[(0, 0)];
+            let mut adjoint = -s * (y.transpose() * dz * &x)[(0, 0)];
+            let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
+            if !ground.is_empty() {
+                // A road pushes through the tyres' k*, which the design may change: dF/dp
+                // and the force output's ground term −g·k*·u, from the designs either side.
+                let (gp, gm) = (road(mp, np, cp), road(mm, nm, cm));
+                let df = (rhs(&gp) - rhs(&gm)) / C64::from(dj.step);
+                adjoint += s * (y.transpose() * df)[(0, 0)];
+                adjoint += (gp.offset(0, f) - gm.offset(0, f)) / C64::from(dj.step);
+            }
             if !force {
                 return adjoint;
             }
-            let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
             let dr = (mp.response_row(np, &cp.rates, p, f) - mm.response_row(nm, &cm.rates, p, f))
                 / C64::from(dj.step);
             (dr.transpose() * &x)[(0, 0)] + adjoint

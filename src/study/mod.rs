@@ -83,6 +83,7 @@ mod validate_bodies;
 mod validate_estimates;
 mod validate_loads;
 mod validate_network;
+mod validate_road;
 mod validate_shake;
 mod validator;
 

@@ -151,18 +151,29 @@ pub struct ExcitationSpec {
     pub x: Option<Spanned<f64>>,
 }
 
-/// One `[[load_cases]]` entry: a force (or pitch moment) `force · (f / reference_hz)^exponent`.
+/// One `[[load_cases]]` entry: a force (or pitch moment) `force · (f / reference_hz)^exponent`,
+/// or with `kind = "road"` the tyres' ground ends moved by one road profile (§8.1).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LoadCaseSpec {
     pub name: Spanned<String>,
     #[serde(default)]
     pub description: String,
-    pub body: Spanned<String>,
+    /// `"force"` (default) or `"road"`.
+    pub kind: Option<Spanned<String>>,
+    pub body: Option<Spanned<String>>,
     pub x: Option<Spanned<f64>>,
     /// `"z"` (default, a force) or `"pitch"` (a moment).
     pub dof: Option<Spanned<String>>,
-    pub force: Spanned<f64>,
+    pub force: Option<Spanned<f64>>,
+    /// Road: the grounded connectors (tyres) the profile moves, first-met first (the key of
+    /// the road-ride measure's `road = { tyres = [...] }` too).
+    pub tyres: Option<Spanned<Vec<Spanned<String>>>>,
+    /// Road: forward speed, mile/h or km/h (one of the two).
+    pub speed_mph: Option<Spanned<f64>>,
+    pub speed_kmh: Option<Spanned<f64>>,
+    /// Road: distance from the first tyre to the last, the study's length unit.
+    pub wheelbase: Option<Spanned<f64>>,
     pub reference_hz: Option<Spanned<f64>>,
     pub exponent: Option<Spanned<f64>>,
     /// Engine order (2 for a four-cylinder's secondary force) with `rpm`.

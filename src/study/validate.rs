@@ -37,6 +37,7 @@ impl Validator<'_> {
         let load = self.load(&network)?;
         let load_cases = self.load_cases(&network, &load)?;
         let outputs = self.outputs(&network)?;
+        self.road_relative_outputs(&network, &load_cases, &outputs)?;
         let grid = self.grid()?;
         let summary_case = self.summary_case(&cases)?;
         let decoupled = self.decoupled(&network)?;

@@ -1,11 +1,13 @@
 //! `[[load_cases]]` and force outputs: the excitations beside `[excitation]` (an engine
-//! order's out-of-balance force, a pitch moment) and the outputs that sum the forces some
-//! connectors carry (issue 10).
+//! order's out-of-balance force, a pitch moment; a road in [`super::validate_road`]) and the
+//! outputs that sum the forces some connectors carry (issue 10).
 //!
 //! Neighbours: uses `model`, `study::schema`, `study::validator`; used by `study::validate`,
 //! `study::validate_network`.
 
 use std::collections::HashSet;
+
+use toml::Spanned;
 
 use super::schema::{LoadCaseSpec, OutputSpec};
 use super::validator::{span, Result, Validator};
@@ -51,11 +53,56 @@ impl Validator<'_> {
 
     fn load_case(&self, net: &Network, spec: &LoadCaseSpec, name: String) -> Result<LoadCase> {
         let key = format!("load_cases.{name}");
-        let point = self.load_point(net, spec, &key)?;
-        let force = self.finite(&spec.force, &format!("{key}.force"))?;
+        match spec.kind.as_ref().map(|k| k.get_ref().as_str()) {
+            None | Some("force") => {}
+            Some("road") => return self.road_case(net, spec, name, &key),
+            Some(other) => {
+                let at = spec.kind.as_ref().map(span).unwrap_or(0..0);
+                return self.err(
+                    at,
+                    &format!("{key}.kind"),
+                    format!(
+                        "unknown load case kind `{other}`: expected \"force\" (a force or \
+                         moment on a body, the default) or \"road\" (the tyres' ground ends \
+                         moved by a road profile)"
+                    ),
+                );
+            }
+        }
+        for (field, present) in [
+            ("tyres", spec.tyres.as_ref().map(span)),
+            ("speed_mph", spec.speed_mph.as_ref().map(span)),
+            ("speed_kmh", spec.speed_kmh.as_ref().map(span)),
+            ("wheelbase", spec.wheelbase.as_ref().map(span)),
+        ] {
+            if let Some(at) = present {
+                return self.err(
+                    at,
+                    &format!("{key}.{field}"),
+                    "this key belongs to a road load case: add `kind = \"road\"`",
+                );
+            }
+        }
+        let Some(body) = &spec.body else {
+            return self.err(
+                span(&spec.name),
+                &format!("{key}.body"),
+                "a force load case needs `body`, the body it pushes (or `kind = \"road\"`), \
+                 found none",
+            );
+        };
+        let Some(force_spec) = &spec.force else {
+            return self.err(
+                span(&spec.name),
+                &format!("{key}.force"),
+                "expected force = <amplitude at reference_hz>, found none",
+            );
+        };
+        let point = self.load_point(net, spec, body, &key)?;
+        let force = self.finite(force_spec, &format!("{key}.force"))?;
         if force == 0.0 {
             return self.err(
-                span(&spec.force),
+                span(force_spec),
                 &format!("{key}.force"),
                 "expected a non-zero amplitude, found 0",
             );
@@ -88,7 +135,13 @@ impl Validator<'_> {
         })
     }
 
-    fn load_point(&self, net: &Network, spec: &LoadCaseSpec, key: &str) -> Result<LoadPoint> {
+    fn load_point(
+        &self,
+        net: &Network,
+        spec: &LoadCaseSpec,
+        body: &Spanned<String>,
+        key: &str,
+    ) -> Result<LoadPoint> {
         let dof = spec
             .dof
             .as_ref()
@@ -98,14 +151,14 @@ impl Validator<'_> {
             "z" => {
                 let at = self.attachment(
                     net,
-                    &spec.body,
+                    body,
                     spec.x.as_ref(),
                     &format!("{key}.body"),
                     &format!("{key}.x"),
                 )?;
                 if at == Attachment::Ground {
                     return self.err(
-                        span(&spec.body),
+                        span(body),
                         &format!("{key}.body"),
                         "a force on ground moves nothing",
                     );
@@ -113,21 +166,21 @@ impl Validator<'_> {
                 Ok(LoadPoint::Force(at))
             }
             "pitch" => {
-                let body = self.body_ref(net, &spec.body, &format!("{key}.body"))?;
-                if matches!(net.bodies[body].kind, BodyKind::Point { .. }) {
+                let body_index = self.body_ref(net, body, &format!("{key}.body"))?;
+                if matches!(net.bodies[body_index].kind, BodyKind::Point { .. }) {
                     return self.err(
-                        span(&spec.body),
+                        span(body),
                         &format!("{key}.dof"),
                         format!(
                             "`{}` is a point mass: a moment on it moves nothing",
-                            net.bodies[body].name
+                            net.bodies[body_index].name
                         ),
                     );
                 }
                 if let Some(x) = &spec.x {
                     return self.err(span(x), &format!("{key}.x"), "a moment has no station");
                 }
-                Ok(LoadPoint::Moment(body))
+                Ok(LoadPoint::Moment(body_index))
             }
             other => {
                 let d = spec.dof.as_ref().map(span).unwrap_or(0..0);

@@ -6,7 +6,7 @@
 
 use nalgebra::Complex;
 
-use super::shapes::{ForceTerm, LoadShape};
+use super::shapes::{ForceTerm, GroundTerms, LoadShape};
 use super::{omega, row_major, FrfEngine, SingularAt, Workspace};
 use crate::model::{DampingCase, Model, Network, Probe, ProbeTarget, RateSchedule};
 
@@ -48,8 +48,13 @@ impl FrfEngine {
                 _ => Vec::new(),
             })
             .collect();
+        let ground: Vec<GroundTerms> = loads
+            .iter()
+            .map(|l| GroundTerms::new(model, network, &case.rates, l, probes))
+            .collect();
         let lockstep = loads.len() == 1
             && loads[0].exponent == 0.0
+            && ground.iter().all(GroundTerms::is_empty)
             && series.is_empty()
             && forces.iter().all(Vec::is_empty);
         // One matrix per band, taken through `CaseDamping::at` at the band's lower edge so
@@ -67,6 +72,7 @@ impl FrfEngine {
             damping_rows,
             load: loads[0].vector.iter().copied().collect(),
             loads: loads.to_vec(),
+            ground,
             forces,
             series,
             lockstep,
@@ -80,9 +86,10 @@ impl FrfEngine {
         }
     }
 
-    /// Z with the series dampers, and every load's right-hand side at its amplitude, solved
-    /// on one factorisation; then every (load, output) pair projected. The general path:
-    /// several loads, series dampers, force outputs.
+    /// Z with the series dampers, and every load's right-hand side at its amplitude (a road's
+    /// through its tyres' k*), solved on one factorisation; then every (load, output) pair
+    /// projected, plus what it reads of the moving ground. The general path: several loads,
+    /// road inputs, series dampers, force outputs.
     pub(super) fn outputs_general(
         &self,
         f_hz: f64,
@@ -109,6 +116,7 @@ impl FrfEngine {
             for i in 0..n {
                 ws.many[i * nl + l] = Complex::new(load.vector[i] * s, 0.0);
             }
+            self.ground[l].add_rhs(f_hz, |i, v| ws.many[i * nl + l] += v);
         }
         if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many, nl) {
             return Err(SingularAt { frequency_hz: f_hz });
@@ -134,6 +142,9 @@ impl FrfEngine {
                         })
                         .sum()
                 };
+                if !self.ground[l].is_empty() {
+                    out[l * np + o] += self.ground[l].offset(o, f_hz);
+                }
             }
         }
         Ok(())

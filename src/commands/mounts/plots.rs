@@ -13,7 +13,7 @@ use crate::report::Artifacts;
 
 use super::super::JobError;
 use super::run::{CarpetRun, DenHartogRun, MountsRun, ParetoRun};
-use crate::model::response_unit;
+use crate::model::response_unit_under;
 
 /// Add the carpet and front files and their report sections, where the run has them.
 pub fn carpet_and_front(
@@ -132,7 +132,11 @@ fn pareto_files(r: &MountsRun, p: &ParetoRun) -> Result<(Vec<u8>, String), JobEr
         points: p.front.iter().map(|f| (f.comfort, f.safety)).collect(),
     }];
     let axis = |what: &str, m: &crate::optimise::problem::Measure| {
-        let unit = response_unit(study.units, &study.outputs[m.output]);
+        let unit = response_unit_under(
+            study.units,
+            &study.outputs[m.output],
+            &study.load_cases[m.load_case],
+        );
         let kind = if m.kind == MeasureKind::Peak {
             "peak"
         } else {

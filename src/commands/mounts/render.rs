@@ -12,7 +12,7 @@ use super::super::JobError;
 use super::optimality::constraint_unit;
 use super::run::MountsRun;
 use crate::commands::reproduction;
-use crate::model::response_unit;
+use crate::model::response_unit_under;
 
 /// Designs within this fraction of a limit count as on it (an active constraint).
 const ACTIVE_TOLERANCE: f64 = 1e-3;
@@ -94,7 +94,11 @@ fn objective_unit(r: &MountsRun) -> String {
     } else if m.normalise_static {
         "1 (× static)".to_string()
     } else {
-        response_unit(study.units, &study.outputs[m.output])
+        response_unit_under(
+            study.units,
+            &study.outputs[m.output],
+            &study.load_cases[m.load_case],
+        )
     }
 }
 
