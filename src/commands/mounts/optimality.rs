@@ -3,6 +3,7 @@
 //! multi-start's starts and basin count, and whether a cross-check beat the main solver.
 //! Formatting only, from the [`MountsRun`].
 
+use crate::model::{response_unit_under, LoadPoint};
 use crate::optimise::evaluate::ConstraintValue;
 use crate::optimise::kkt::Bound;
 use crate::optimise::problem::ConstraintKind;
@@ -15,7 +16,21 @@ use super::run::MountsRun;
 /// The unit of a constraint's value.
 pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
     match kind {
-        ConstraintKind::Response { factor, probe, .. } => {
+        ConstraintKind::Response {
+            factor,
+            probe,
+            load_case,
+            ..
+        } => {
+            // A road case's value is per unit road displacement (its amplitude is 1).
+            let case = &study.load_cases[*load_case];
+            if matches!(case.point, LoadPoint::Road(_)) {
+                return if *factor == 1.0 {
+                    response_unit_under(study.units, probe, case)
+                } else {
+                    format!("{}/{}", study.units.force(), study.units.length())
+                };
+            }
             if *factor != 1.0 {
                 study.units.force().into()
             } else if probe.is_rotation() {
