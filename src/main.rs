@@ -162,6 +162,9 @@ enum Command {
         /// Seed of the ISO 8608 road, instead of the study's.
         #[arg(long)]
         seed: Option<u64>,
+        /// Refused with the reason: a [[load_cases]] entry is a frequency-domain input.
+        #[arg(long, hide = true)]
+        load_case: Option<String>,
     },
     /// Transfer mobility from recorded transients (several records: H1/H2 averaging) →
     /// frf.csv (with coherence), peaks.csv, identify_<output>.svg.
@@ -505,7 +508,11 @@ fn main() -> ExitCode {
             duration,
             case,
             seed,
+            load_case,
         } => run(common, |s| {
+            if let Some(name) = load_case {
+                return Err(commands::refuse_simulate_load_case(s, name));
+            }
             commands::simulate(
                 s,
                 &SimulateOptions {

@@ -720,3 +720,35 @@ fn a_measure_naming_an_unknown_load_case_lists_the_load_cases() {
     );
     assert!(!out.exists());
 }
+
+/// `simulate` integrates the study's `[simulation]` input in time; a road load case is a
+/// frequency-domain input, so `simulate --load-case road` is refused with where the time
+/// domain's road lives, and nothing is written.
+#[test]
+fn simulate_refuses_a_load_case_and_says_where_the_time_domain_road_is() {
+    let dir = common::scratch_dir("road_simulate");
+    let study = dir.join("beam.toml");
+    std::fs::write(&study, BEAM).unwrap();
+    for (name, fragments) in [
+        (
+            "road",
+            &["--load-case road", "[simulation.road]", "frequency-domain"][..],
+        ),
+        ("rough_road", &["rough_road", "excitation", "road"][..]),
+    ] {
+        let out = dir.join(format!("{name}_out"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_optimise"))
+            .arg("simulate")
+            .arg(&study)
+            .args(["--load-case", name, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{stderr}");
+        for f in fragments {
+            assert!(stderr.contains(f), "`{f}` in {stderr}");
+        }
+        assert!(!out.exists(), "written despite the refusal");
+    }
+}

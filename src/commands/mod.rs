@@ -27,7 +27,7 @@ pub use identify::{identify, IdentifyOptions, ResponseColumn};
 pub use modes::modes;
 pub use mounts::mounts;
 pub use powertrain::powertrain;
-pub use simulate::{quantity_unit, simulate, SimulateOptions};
+pub use simulate::{quantity_unit, refuse_simulate_load_case, simulate, SimulateOptions};
 pub use summary::{quantities, summary};
 
 use crate::analysis::frf::SingularAt;

@@ -154,6 +154,21 @@ pub fn run(study: &Study, opts: &SimulateOptions) -> Result<Simulated, JobError>
 }
 
 /// Run the job.
+/// `simulate --load-case NAME`: refused. A `[[load_cases]]` entry (a force law, or a road
+/// per unit displacement with its delay as a phase) is a frequency-domain right-hand side;
+/// the time-domain road is `[simulation.road]`, which integrates the same two-tyre delay.
+pub fn refuse_simulate_load_case(study: &Study, name: &str) -> JobError {
+    if let Err(unknown) = study.load_case_named(name) {
+        return JobError::Argument(unknown);
+    }
+    JobError::Argument(format!(
+        "--load-case {name}: simulate integrates the study's [simulation] input in time, not a \
+         [[load_cases]] entry (those are frequency-domain inputs for frf, mounts and the \
+         measures); for the road in time give [simulation.road] with front, rear, wheelbase \
+         and speed_mph or speed_kmh"
+    ))
+}
+
 pub fn simulate(study: &Study, opts: &SimulateOptions) -> Result<Artifacts, JobError> {
     render(study, &run(study, opts)?)
 }
