@@ -241,14 +241,21 @@ fn output_plot(
         let per = if all_forces { "force" } else { "load" };
         format!("|{}| per unit {per}, {}", probe.name, units[0])
     } else {
-        let mut each: Vec<String> = Vec::new();
+        // Each unit once, with the load cases it belongs to.
+        let mut each: Vec<(String, Vec<String>)> = Vec::new();
         for r in results {
-            let e = format!("{} ({})", unit_of(study, r, o), r.load_case);
-            if !each.contains(&e) {
-                each.push(e);
+            let unit = unit_of(study, r, o);
+            match each.iter_mut().find(|(u, _)| *u == unit) {
+                Some((_, names)) if names.contains(&r.load_case) => {}
+                Some((_, names)) => names.push(r.load_case.clone()),
+                None => each.push((unit, vec![r.load_case.clone()])),
             }
         }
-        format!("|{}| per unit load, {}", probe.name, each.join(", "))
+        let parts: Vec<String> = each
+            .iter()
+            .map(|(u, names)| format!("{u} ({})", names.join(", ")))
+            .collect();
+        format!("|{}| per unit load, {}", probe.name, parts.join("; "))
     };
     Ok(render_line_plot(&LinePlot::frequency_response(
         &title, &y_label, &series, &markers,
