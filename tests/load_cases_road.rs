@@ -599,7 +599,7 @@ fn a_road_moves_known_grounded_tyres_once() {
         "tyre_twice",
         &t,
         r#""front_tyre", "front_tyre"]"#,
-        &["load_cases.road.tyres", "listed twice"],
+        &["tyres", "`front_tyre` listed twice"],
     );
     let q = common::replaced_once(
         QUARTER_CAR,
