@@ -105,8 +105,8 @@ fn bands(study: &Study) -> Vec<(f64, f64)> {
             }
         }
         if let Some(par) = &p.pareto {
-            b.push(par.comfort.band_hz);
-            b.push(par.safety.band_hz);
+            b.push(par.first.measure.band_hz);
+            b.push(par.second.measure.band_hz);
         }
     }
     b.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));

@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 use common::{assert_rounds_to, assert_thesis_slip, study};
 use shake::optimise::design::DesignSpace;
 use shake::optimise::evaluate::Evaluator;
-use shake::optimise::{run, sweep, NoProgress};
+use shake::optimise::{run, NoProgress};
 use shake::study::optimisation::Algorithm;
 
 fn reproduction(dir: &std::path::Path) -> BTreeMap<String, f64> {
@@ -84,12 +84,20 @@ fn a3_continuous_optima_differ_from_the_grid() {
         pts.len() >= 2 && (pts[0].1 - pts[1].1).abs() < 1e-3 * pts[0].1,
         "peaks {pts:?}"
     );
-    // The continuous Pareto front's knee sits between the grid's comfort and safety rates.
-    let (front, _) = sweep::pareto_front(&ev, problem.pareto.as_ref().unwrap(), &[]).unwrap();
-    let knee = sweep::knee(&front).unwrap();
-    assert!(knee.x[0] > x && knee.x[0] < 10.0, "knee {}", knee.x[0]);
-    for w in front.windows(2) {
-        assert!(w[1].comfort >= w[0].comfort && w[1].safety <= w[0].safety);
+    // The exact (ε-constraint) front's knee sits between the comfort optimum and the
+    // grid's safety rate; along the front comfort worsens as safety improves.
+    let dir = mounts("studies/quarter_car_a3.toml", "a3_front");
+    let rows: Vec<Vec<f64>> = csv::Reader::from_path(dir.join("pareto.csv"))
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() >= 10, "{} front points", rows.len());
+    let knee: Vec<&Vec<f64>> = rows.iter().filter(|r| r[3] == 1.0).collect();
+    assert_eq!(knee.len(), 1);
+    assert!(knee[0][2] > x && knee[0][2] < 10.0, "knee {}", knee[0][2]);
+    for w in rows.windows(2) {
+        assert!(w[1][0] >= w[0][0] && w[1][1] <= w[0][1], "{w:?}");
     }
 }
 

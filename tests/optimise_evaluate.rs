@@ -17,7 +17,7 @@ fn shared_scans_give_the_one_by_one_values() {
     let ev = Evaluator::new(DesignSpace::new(study.baseline(), problem));
     for u in [[0.5; 4], [0.0, 1.0, 0.2, 0.9], [1.0, 0.3, 0.7, 0.0]] {
         let x = ev.space.to_physical(&u);
-        let extra = [pareto.comfort.clone(), pareto.safety.clone()];
+        let extra = [pareto.first.measure.clone(), pareto.second.measure.clone()];
         let (e, m) = ev.evaluate_with(&x, &extra).unwrap();
         // Each measure alone, on an engine with only its own probe.
         let a = ev.assemble(&x);
@@ -25,8 +25,8 @@ fn shared_scans_give_the_one_by_one_values() {
             e.objective,
             measure_value(&a.engine, 0, &problem.objective.measure, 1.0).unwrap()
         );
-        assert_eq!(m[0], ev.measure(&x, &pareto.comfort).unwrap());
-        assert_eq!(m[1], ev.measure(&x, &pareto.safety).unwrap());
+        assert_eq!(m[0], ev.measure(&x, &pareto.first.measure).unwrap());
+        assert_eq!(m[1], ev.measure(&x, &pareto.second.measure).unwrap());
         assert_eq!(e.constraints.len(), problem.constraints.len());
         let force = study.load.amplitude.abs();
         let mut probe = 1;

@@ -172,6 +172,7 @@ pub fn epsilon_front<P: BiObjective>(
     let weights = (1.0, AUGMENT * span1 / span);
     let mut solved = vec![a.clone()];
     let mut previous = a.design.clone();
+    let mut last_feasible = a.design.clone();
     for i in 1..count.max(2) - 1 {
         let eps = a.second - span * i as f64 / (count - 1) as f64;
         let step = Scalarised {
@@ -182,8 +183,13 @@ pub fn epsilon_front<P: BiObjective>(
         };
         let o = slp.minimise(&step, &previous, &mut NoProgress)?;
         evaluations += o.evaluations;
-        previous = o.best.clone();
-        solved.push(point(problem, o.best));
+        let (best, spent) = restore(problem, o.best, &last_feasible)?;
+        evaluations += spent;
+        if problem.feasible(&best) {
+            last_feasible = best.clone();
+        }
+        previous = best.clone();
+        solved.push(point(problem, best));
     }
     solved.push(b);
     let points = non_dominated(&solved);
@@ -193,6 +199,48 @@ pub fn epsilon_front<P: BiObjective>(
         conflicting: true,
         evaluations,
     })
+}
+
+/// Most bisection steps of [`restore`].
+const RESTORE_STEPS: usize = 40;
+
+/// Violations up to this (normalised) are the LP subproblems' feasibility tolerance (10⁻⁸)
+/// showing through, which [`restore`] removes; larger ones are left as they are.
+const RESTORABLE: f64 = 1e-6;
+
+/// An SLP solution violating a constraint only at the subproblems' tolerance, moved onto the
+/// feasible side: bisection on the segment towards the feasible design `towards` (in the unit
+/// cube) for the point nearest the solution that meets every constraint. The design returned
+/// is evaluated, so its measures are its own. Returns the design and the evaluations spent.
+fn restore<P: BiObjective>(
+    problem: &P,
+    design: P::Design,
+    towards: &P::Design,
+) -> Result<(P::Design, usize), OptimiseError> {
+    let v = problem.violation(&design);
+    if v <= 1e-9 || v > RESTORABLE || !problem.feasible(towards) {
+        return Ok((design, 0));
+    }
+    let (u, w) = (problem.position(&design), problem.position(towards));
+    let at = |t: f64| -> Vec<f64> { u.iter().zip(&w).map(|(a, b)| a + t * (b - a)).collect() };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut best = towards.clone();
+    let mut spent = 0;
+    for _ in 0..RESTORE_STEPS {
+        let mid = 0.5 * (lo + hi);
+        let d = problem.evaluate_unit(&at(mid))?;
+        spent += 1;
+        if problem.feasible(&d) {
+            hi = mid;
+            best = d;
+        } else {
+            lo = mid;
+        }
+        if hi - lo < 1e-10 {
+            break;
+        }
+    }
+    Ok((best, spent))
 }
 
 /// The feasible points no other feasible point dominates, by increasing f1, duplicates merged.

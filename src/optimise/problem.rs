@@ -256,7 +256,7 @@ pub struct Method {
     pub cross_checks: Vec<Algorithm>,
 }
 
-/// A carpet plot over two variables.
+/// A carpet plot over two variables, the others held at the optimum.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Carpet {
     /// Variable on x.
@@ -265,16 +265,27 @@ pub struct Carpet {
     pub y: usize,
     /// Points per axis.
     pub resolution: usize,
+    /// The measure drawn, when not the objective.
+    pub shows: Option<Measure>,
 }
 
-/// A comfort/safety trade-off.
+/// A measure with the name it has on a front's axis and in pareto.csv.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedMeasure {
+    /// Name (`shake`, `noise`, `comfort` …).
+    pub name: String,
+    /// The measure.
+    pub measure: Measure,
+}
+
+/// A trade-off of two measures: the exact front by an ε-constraint sweep.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pareto {
-    /// Comfort measure (body acceleration).
-    pub comfort: Measure,
-    /// Safety measure (wheel displacement / load).
-    pub safety: Measure,
-    /// Samples per variable.
+    /// The first measure (f1, the front's x axis).
+    pub first: NamedMeasure,
+    /// The second measure (f2, constrained by ε).
+    pub second: NamedMeasure,
+    /// Front points (ε values, anchors included).
     pub points: usize,
 }
 
@@ -289,8 +300,8 @@ pub struct Problem {
     pub constraints: Vec<Constraint>,
     /// Solver settings.
     pub method: Method,
-    /// Carpet, if asked for.
-    pub carpet: Option<Carpet>,
+    /// Carpets, in the study's order.
+    pub carpets: Vec<Carpet>,
     /// Pareto front, if asked for.
     pub pareto: Option<Pareto>,
 }

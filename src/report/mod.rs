@@ -6,6 +6,8 @@
 //! from the crate. `commands` renders its typed results with them.
 
 pub mod carpet;
+pub mod contour;
+pub mod front_plot;
 pub mod markdown;
 pub mod sketch;
 pub mod svg;

@@ -49,7 +49,8 @@ pub struct StudyFile {
     #[serde(default)]
     pub constraints: Vec<super::optimisation::ConstraintSpec>,
     pub method: Option<super::optimisation::MethodSpec>,
-    pub carpet: Option<super::optimisation::CarpetSpec>,
+    #[serde(default)]
+    pub carpet: Vec<super::optimisation::CarpetSpec>,
     pub pareto: Option<super::optimisation::ParetoSpec>,
     #[serde(default)]
     pub derived: Vec<super::optimisation::DerivedSpec>,

@@ -80,7 +80,7 @@ impl Validator<'_> {
             objective: self.file.objective.as_ref(),
             constraints: &self.file.constraints,
             method: self.file.method.as_ref(),
-            carpet: self.file.carpet.as_ref(),
+            carpets: &self.file.carpet,
             pareto: self.file.pareto.as_ref(),
         })?;
         let simulation = match &self.file.simulation {

@@ -9,11 +9,14 @@
 //! `analysis`; [`render`] and [`plots`] turn it into files; [`quantities`] names its values
 //! for the seeds.
 
+mod carpets;
+mod front;
 mod optimality;
 mod plots;
 mod quantities;
 mod render;
 pub mod run;
+mod views;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 

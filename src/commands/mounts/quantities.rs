@@ -43,23 +43,27 @@ pub fn named_values(r: &MountsRun) -> BTreeMap<String, f64> {
         }
     }
     if let Some(p) = &r.pareto {
-        if let Some(k) = &p.knee {
-            put("pareto.knee.comfort".into(), k.comfort);
-            put("pareto.knee.safety".into(), k.safety);
+        let (n1, n2) = (&p.spec.first.name, &p.spec.second.name);
+        if let Some(k) = p.knee.map(|k| &p.front[k]) {
+            put(format!("pareto.knee.{n1}"), k.first);
+            put(format!("pareto.knee.{n2}"), k.second);
             for (i, v) in vars.iter().enumerate() {
                 put(format!("pareto.knee.{}", v.name), k.x[i]);
             }
         }
+        if let Some((hv, _)) = p.hypervolume {
+            put("pareto.hypervolume".into(), hv);
+        }
         if let (Some(first), Some(last)) = (p.front.first(), p.front.last()) {
             for (i, v) in vars.iter().enumerate() {
-                put(format!("pareto.comfort_optimum.{}", v.name), first.x[i]);
-                put(format!("pareto.safety_optimum.{}", v.name), last.x[i]);
+                put(format!("pareto.{n1}_optimum.{}", v.name), first.x[i]);
+                put(format!("pareto.{n2}_optimum.{}", v.name), last.x[i]);
             }
         }
         if let Some(g) = &p.grid {
             for (i, v) in vars.iter().enumerate() {
-                put(format!("grid_comfort.{}", v.name), g.comfort[i]);
-                put(format!("grid_safety.{}", v.name), g.safety[i]);
+                put(format!("grid_{n1}.{}", v.name), g.first[i]);
+                put(format!("grid_{n2}.{}", v.name), g.second[i]);
             }
         }
     }

@@ -50,7 +50,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     }
     md.heading("Solvers").table(&solvers_table(r));
     super::optimality::section(r, &obj_unit, &mut md);
-    super::plots::carpet_and_front(r, &mut out, &mut md)?;
+    super::views::carpets_and_front(r, &mut out, &mut md)?;
     if let Some(dh) = &r.den_hartog {
         md.heading("Den Hartog's absorber formulas against the numerical optimum");
         md.para(
@@ -80,6 +80,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         if best.feasible() { "" } else { ", INFEASIBLE" },
         super::optimality::console_text(r, &obj_unit)
     );
+    if let Some(f) = &r.pareto {
+        out.console.push_str(&super::views::front_console(f));
+    }
     if let Some(i) = r.beaten_by {
         out.warnings.push(super::optimality::beaten_text(r, i));
     }
@@ -408,7 +411,7 @@ fn infeasible_text(r: &MountsRun, best: &Evaluation) -> String {
     };
     // The best this constraint reached anywhere we looked.
     let mut least = c.value.min(r.as_built.constraints[i].value);
-    if let Some(carpet) = &r.carpet {
+    for carpet in &r.carpets {
         for e in &carpet.evaluations {
             least = least.min(e.constraints[i].value);
         }

@@ -10,16 +10,15 @@ use crate::optimise::derivative_free::NelderMead;
 use crate::optimise::evaluate::{Evaluation, Evaluator};
 use crate::optimise::kkt::{kkt, Kkt};
 use crate::optimise::multistart::{best_index, latin_hypercube, multistart, MultiStart, StartKind};
-use crate::optimise::problem::{
-    Algorithm, Carpet, Measure, ParameterPath, Pareto, Problem, Target,
-};
+use crate::optimise::problem::{Algorithm, ParameterPath, Problem, Target};
 use crate::optimise::sensitivity::gradients;
 use crate::optimise::sqp::Slp;
-use crate::optimise::sweep::{self, TradeOff};
 use crate::optimise::{run, Outcome, Progress};
 use crate::study::Study;
 
 use super::super::JobError;
+pub use super::carpets::CarpetRun;
+pub use super::front::FrontRun;
 
 /// One solver's run.
 #[derive(Clone, Debug)]
@@ -28,43 +27,6 @@ pub struct SolverRun {
     pub algorithm: Algorithm,
     /// What it found and why it stopped.
     pub outcome: Outcome,
-}
-
-/// The carpet over two variables, the others at the optimum.
-#[derive(Clone, Debug)]
-pub struct CarpetRun {
-    /// Which variables and how fine.
-    pub spec: Carpet,
-    /// Every design of the carpet, row-major (x fastest).
-    pub evaluations: Vec<Evaluation>,
-    /// The optimum in the carpet's unit coordinates.
-    pub optimum_unit: (f64, f64),
-    /// The as-built design in the carpet's unit coordinates (clamped onto the carpet).
-    pub as_built_unit: (f64, f64),
-}
-
-/// The best listed-value combination for one Pareto measure.
-#[derive(Clone, Debug)]
-pub struct GridOptima {
-    /// Variables of the combination least in comfort.
-    pub comfort: Vec<f64>,
-    /// Variables of the combination least in safety.
-    pub safety: Vec<f64>,
-}
-
-/// The comfort/safety trade-off.
-#[derive(Clone, Debug)]
-pub struct ParetoRun {
-    /// The measures and sampling.
-    pub spec: Pareto,
-    /// Non-dominated feasible designs, by comfort.
-    pub front: Vec<TradeOff>,
-    /// Every design evaluated (the as-built and optimum designs last).
-    pub all: Vec<TradeOff>,
-    /// The knee of the front.
-    pub knee: Option<TradeOff>,
-    /// The grid procedure's optima, where every variable lists values.
-    pub grid: Option<GridOptima>,
 }
 
 /// Den Hartog's formulas (A.4) beside the numerical optimum.
@@ -109,10 +71,10 @@ pub struct MountsRun<'a> {
     pub objective_gradient: Vec<f64>,
     /// The decoupled estimates at the optimum.
     pub estimates: Vec<DecoupledResult>,
-    /// The carpet, if asked for.
-    pub carpet: Option<CarpetRun>,
-    /// The Pareto front, if asked for.
-    pub pareto: Option<ParetoRun>,
+    /// The carpets, in the study's order.
+    pub carpets: Vec<CarpetRun>,
+    /// The exact front of `[pareto]`, if asked for.
+    pub pareto: Option<FrontRun>,
     /// Den Hartog's absorber, if the study names it.
     pub den_hartog: Option<DenHartogRun>,
     /// The summary's quantities (modes, decoupled estimates as built), for seeds.
@@ -168,17 +130,24 @@ pub fn run_mounts<'a>(
     };
     let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
     let kkt = kkt(&ev, best)?;
-    let carpet = match &problem.carpet {
-        Some(c) => {
-            progress.stage("carpet");
-            Some(carpet(&ev, c, best, &as_built)?)
-        }
-        None => None,
-    };
+    if !problem.carpets.is_empty() {
+        progress.stage("carpets");
+    }
+    let carpets = problem
+        .carpets
+        .iter()
+        .map(|c| super::carpets::carpet(&ev, c, best, &as_built))
+        .collect::<Result<Vec<_>, _>>()?;
     let pareto = match &problem.pareto {
         Some(p) => {
-            progress.stage("pareto front");
-            Some(pareto(&ev, p, &as_built, best)?)
+            progress.stage("exact front (ε-constraint)");
+            Some(super::front::front(
+                &ev,
+                p,
+                &start_points(&ev),
+                &as_built,
+                best,
+            )?)
         }
         None => None,
     };
@@ -203,7 +172,7 @@ pub fn run_mounts<'a>(
         checks,
         objective_gradient,
         estimates,
-        carpet,
+        carpets,
         pareto,
         den_hartog,
         summary: super::super::quantities(study)?.values,
@@ -228,19 +197,7 @@ fn main_solver(
         algorithm.name(),
         method.starts
     ));
-    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
-    let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];
-    starts.push((
-        StartKind::AsBuilt,
-        clamp(ev.space.to_unit(&ev.space.as_built())),
-    ));
-    let filling = latin_hypercube(ev.space.dimension(), method.starts - 2, method.seed);
-    starts.extend(
-        filling
-            .into_iter()
-            .enumerate()
-            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
-    );
+    let starts = start_points(ev);
     let ms = match algorithm {
         Algorithm::NelderMead => multistart(
             ev,
@@ -263,6 +220,31 @@ fn main_solver(
     Ok((SolverRun { algorithm, outcome }, Some(ms)))
 }
 
+/// The multi-start's starts: the study's start, the as-built design and `starts − 2`
+/// Latin-hypercube points, in the unit cube.
+pub(super) fn start_points(ev: &Evaluator) -> Vec<(StartKind, Vec<f64>)> {
+    let method = &ev.space.problem.method;
+    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
+    let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];
+    starts.push((
+        StartKind::AsBuilt,
+        clamp(ev.space.to_unit(&ev.space.as_built())),
+    ));
+    let filling = latin_hypercube(
+        ev.space.dimension(),
+        method.starts.saturating_sub(2),
+        method.seed,
+    );
+    starts.extend(
+        filling
+            .into_iter()
+            .enumerate()
+            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
+    );
+    starts.truncate(method.starts.max(1));
+    starts
+}
+
 /// ∂objective/∂x at `best`, per physical unit: the unit-cube gradient over dx/du.
 fn objective_gradient(ev: &Evaluator, best: &Evaluation) -> Result<Vec<f64>, JobError> {
     let grads = gradients(ev, best)?;
@@ -270,65 +252,6 @@ fn objective_gradient(ev: &Evaluator, best: &Evaluation) -> Result<Vec<f64>, Job
     Ok(grads.objective.first().map_or(vec![0.0; dxdu.len()], |g| {
         g.iter().zip(&dxdu).map(|(g, d)| g / d).collect()
     }))
-}
-
-fn carpet(
-    ev: &Evaluator,
-    c: &Carpet,
-    best: &Evaluation,
-    as_built: &Evaluation,
-) -> Result<CarpetRun, JobError> {
-    let evaluations = sweep::carpet(ev, &best.x, c.x, c.y, c.resolution)?;
-    let ub = ev.space.to_unit(&best.x);
-    let ua = ev.space.to_unit(&as_built.x);
-    Ok(CarpetRun {
-        spec: c.clone(),
-        evaluations,
-        optimum_unit: (ub[c.x], ub[c.y]),
-        as_built_unit: (ua[c.x].clamp(0.0, 1.0), ua[c.y].clamp(0.0, 1.0)),
-    })
-}
-
-fn pareto(
-    ev: &Evaluator,
-    p: &Pareto,
-    as_built: &Evaluation,
-    best: &Evaluation,
-) -> Result<ParetoRun, JobError> {
-    let (front, all) = sweep::pareto_front(ev, p, &[as_built.x.clone(), best.x.clone()])?;
-    let knee = sweep::knee(&front).cloned();
-    let variables = &ev.space.problem.variables;
-    let grid = if variables.iter().all(|v| v.values.is_some()) {
-        let lists: Vec<Vec<f64>> = variables
-            .iter()
-            .map(|v| v.values.clone().unwrap_or_default())
-            .collect();
-        let combos = sweep::combinations(&lists);
-        let least = |m: &Measure| -> Result<Vec<f64>, JobError> {
-            let mut best = (0, f64::NAN);
-            for (i, x) in combos.iter().enumerate() {
-                let v = ev.measure(x, m)?.value;
-                // The first least value, as a stable argmin.
-                if i == 0 || v.total_cmp(&best.1).is_lt() {
-                    best = (i, v);
-                }
-            }
-            Ok(combos[best.0].clone())
-        };
-        Some(GridOptima {
-            comfort: least(&p.comfort)?,
-            safety: least(&p.safety)?,
-        })
-    } else {
-        None
-    };
-    Ok(ParetoRun {
-        spec: p.clone(),
-        front,
-        all,
-        knee,
-        grid,
-    })
 }
 
 /// Den Hartog's formulas for the study's network and design case, and the objective at the

@@ -18,6 +18,13 @@ impl Context<'_> {
                 );
             }
         }
+        if let (Some(n), false) = (&m.name, key.starts_with("pareto.")) {
+            return self.err(
+                span(n),
+                &format!("{key}.name"),
+                "only a [pareto] measure takes a `name`",
+            );
+        }
         // The objective defaults to the thesis's: peak body_z over 10–20 Hz.
         let objective = key == "objective";
         let output = match &m.output {

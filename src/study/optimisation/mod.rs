@@ -1,5 +1,5 @@
 //! The optimisation sections of a study: `[[variables]]`, `[objective]`, `[[constraints]]`,
-//! `[method]`, `[carpet]`, `[pareto]`, `[[derived]]`, `[den_hartog]`. As written in
+//! `[method]`, `[[carpet]]`, `[pareto]`, `[[derived]]`, `[den_hartog]`. As written in
 //! `schema` (serde, spans); validated in `validate`, `measure` and `derived` into the
 //! problem types of [`crate::optimise::problem`] (re-exported here), which know nothing of TOML.
 
@@ -7,6 +7,7 @@ mod derived;
 mod measure;
 pub(crate) mod schema;
 mod validate;
+mod validate_views;
 
 use std::ops::Range;
 

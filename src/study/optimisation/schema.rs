@@ -124,6 +124,8 @@ pub(crate) struct MeasureSpec {
     pub(crate) case: Option<Spanned<String>>,
     /// The load case the response is to (default `excitation`, the `[excitation]`).
     pub(crate) load_case: Option<Spanned<String>>,
+    /// Only on a `[pareto]` measure: its name on the front's axis and in pareto.csv.
+    pub(crate) name: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -170,19 +172,23 @@ pub(crate) struct MethodSpec {
     pub(crate) cross_checks: Vec<Spanned<AlgorithmSpec>>,
 }
 
+/// One `[[carpet]]`: a measure over two variables, the others held at the optimum.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CarpetSpec {
     pub(crate) x: Spanned<String>,
     pub(crate) y: Spanned<String>,
     pub(crate) resolution: Option<Spanned<i64>>,
+    /// The measure drawn (default: the objective).
+    pub(crate) of: Option<MeasureSpec>,
 }
 
+/// `[pareto]`: the exact front of two named measures.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct ParetoSpec {
-    pub(crate) comfort: MeasureSpec,
-    pub(crate) safety: MeasureSpec,
+    pub(crate) first: Spanned<MeasureSpec>,
+    pub(crate) second: Spanned<MeasureSpec>,
     pub(crate) points: Option<Spanned<i64>>,
 }
 
@@ -193,7 +199,7 @@ pub(crate) struct RawOptimisation<'a> {
     pub(crate) objective: Option<&'a ObjectiveSpec>,
     pub(crate) constraints: &'a [ConstraintSpec],
     pub(crate) method: Option<&'a MethodSpec>,
-    pub(crate) carpet: Option<&'a CarpetSpec>,
+    pub(crate) carpets: &'a [CarpetSpec],
     pub(crate) pareto: Option<&'a ParetoSpec>,
 }
 

@@ -1,5 +1,5 @@
 //! Validation of the optimisation sections into a [`Problem`]: variables, constraints,
-//! method, carpet and Pareto, each error at the offending value's line:column.
+//! method (carpets and the front in `validate_views`), each error at the offending value's line:column.
 
 use std::collections::HashSet;
 
@@ -11,8 +11,7 @@ use super::schema::{
 use super::{span, Context, Result};
 use crate::model::Probe;
 use crate::optimise::problem::{
-    Algorithm, Carpet, Constraint, ConstraintKind, Method, Objective, Pareto, Problem, Target,
-    Variable,
+    Algorithm, Constraint, ConstraintKind, Method, Objective, Problem, Target, Variable,
 };
 use crate::optimise::problem::{DEFAULT_STARTS, MAX_STARTS};
 
@@ -358,7 +357,12 @@ impl Context<'_> {
         }
     }
 
-    fn variable_ref(&self, vars: &[Variable], s: &Spanned<String>, key: &str) -> Result<usize> {
+    pub(super) fn variable_ref(
+        &self,
+        vars: &[Variable],
+        s: &Spanned<String>,
+        key: &str,
+    ) -> Result<usize> {
         vars.iter()
             .position(|v| &v.name == s.get_ref())
             .map_or_else(
@@ -453,60 +457,11 @@ impl Context<'_> {
         })
     }
 
-    fn carpet(&self, raw: &RawOptimisation, variables: &[Variable]) -> Result<Option<Carpet>> {
-        Ok(match raw.carpet {
-            Some(c) => {
-                let x = self.variable_ref(variables, &c.x, "carpet.x")?;
-                let y = self.variable_ref(variables, &c.y, "carpet.y")?;
-                if x == y {
-                    return self.err(
-                        span(&c.y),
-                        "carpet.y",
-                        "carpet axes must be two different variables",
-                    );
-                }
-                let resolution = match &c.resolution {
-                    Some(r) if (2..=400).contains(r.get_ref()) => *r.get_ref() as usize,
-                    Some(r) => {
-                        return self.err(
-                            span(r),
-                            "carpet.resolution",
-                            "expected 2 to 400 points per axis",
-                        )
-                    }
-                    None => 25,
-                };
-                Some(Carpet { x, y, resolution })
-            }
-            None => None,
-        })
-    }
-
-    fn pareto(&self, raw: &RawOptimisation) -> Result<Option<Pareto>> {
-        Ok(match raw.pareto {
-            Some(p) => {
-                let points = match &p.points {
-                    Some(n) if (2..=2000).contains(n.get_ref()) => *n.get_ref() as usize,
-                    Some(n) => {
-                        return self.err(span(n), "pareto.points", "expected 2 to 2000 points")
-                    }
-                    None => 41,
-                };
-                Some(Pareto {
-                    comfort: self.measure(&p.comfort, "pareto.comfort")?,
-                    safety: self.measure(&p.safety, "pareto.safety")?,
-                    points,
-                })
-            }
-            None => None,
-        })
-    }
-
     pub(in crate::study) fn validate(&self, raw: &RawOptimisation) -> Result<Option<Problem>> {
         if raw.variables.is_empty() {
             if raw.objective.is_some()
                 || !raw.constraints.is_empty()
-                || raw.carpet.is_some()
+                || !raw.carpets.is_empty()
                 || raw.pareto.is_some()
             {
                 return self.err(
@@ -556,14 +511,14 @@ impl Context<'_> {
                 );
             }
         }
-        let carpet = self.carpet(raw, &variables)?;
-        let pareto = self.pareto(raw)?;
+        let carpets = self.carpets(raw, &variables)?;
+        let pareto = self.pareto(raw, &variables)?;
         Ok(Some(Problem {
             variables,
             objective,
             constraints,
             method,
-            carpet,
+            carpets,
             pareto,
         }))
     }
