@@ -341,14 +341,14 @@ fn legend(svg: &mut String, p: &CarpetPlot, edges: &[f64]) {
     text(svg, (x, TOP + 4.0), 12, "start", p.value_label);
     let bands = edges.len() - 1;
     let h = (SIZE * 0.6 / bands as f64).min(28.0);
-    for b in 0..bands {
+    for (b, edge) in edges[..bands].iter().enumerate() {
         let y = TOP + 16.0 + (bands - 1 - b) as f64 * h;
         let _ = writeln!(
             svg,
             r#"<rect x="{x}" y="{y:.1}" width="22" height="{h:.1}" fill="{}"/>"#,
             band_colour(b as f64 / (bands - 1).max(1) as f64)
         );
-        text(svg, (x + 28.0, y + h + 4.0), 11, "start", &sig(edges[b], 4));
+        text(svg, (x + 28.0, y + h + 4.0), 11, "start", &sig(*edge, 4));
     }
     text(
         svg,
