@@ -310,15 +310,14 @@ pub fn front_text(r: &MountsRun, f: &FrontRun) -> String {
     let (a, b) = (&f.front[0], &f.front[f.front.len() - 1]);
     let mut s = format!(
         "{} non-dominated designs, each the optimum of the constrained problem with {} ≤ ε \
-         (augmented ε-constraint, {} ε values, {} solver evaluations). {} runs from {} (at {}) \
-         to {} (at the {} optimum), {} from {} to {}.",
+         (augmented ε-constraint, {} ε values, {} solver evaluations). {} runs from {} (its own \
+         optimum) to {} (at the {} optimum), {} from {} to {}.",
         f.front.len(),
         m2.name,
         f.spec.points,
         f.evaluations,
         m1.name,
         sig(a.first, 5),
-        m1.name,
         sig(b.first, 5),
         m2.name,
         m2.name,
