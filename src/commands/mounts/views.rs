@@ -164,7 +164,11 @@ fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
         r.problem.variables[sx].name,
         r.problem.variables[sy].name
     );
-    let markers = vec![(c.as_built_unit.0, c.as_built_unit.1, study.as_built_label.clone())];
+    let markers = vec![(
+        c.as_built_unit.0,
+        c.as_built_unit.1,
+        study.as_built_label.clone(),
+    )];
     Ok(render_carpet(&CarpetPlot {
         title: &title,
         caption: &caption,
@@ -230,7 +234,11 @@ fn front_files(
         ),
     };
     let title = format!("{}: {} against {}", study.name, m1.name, m2.name);
-    let markers = vec![(f.as_built.first, f.as_built.second, study.as_built_label.clone())];
+    let markers = vec![(
+        f.as_built.first,
+        f.as_built.second,
+        study.as_built_label.clone(),
+    )];
     out.file(
         "pareto.svg",
         render_front(&FrontPlot {
