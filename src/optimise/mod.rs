@@ -77,6 +77,7 @@ pub mod kkt;
 pub mod multistart;
 pub mod powertrain;
 pub mod problem;
+pub mod robust;
 pub mod sensitivity;
 pub mod smooth;
 pub mod solver;

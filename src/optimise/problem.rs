@@ -293,6 +293,8 @@ pub struct Problem {
     pub carpet: Option<Carpet>,
     /// Pareto front, if asked for.
     pub pareto: Option<Pareto>,
+    /// Robust design (`[robust]`), if asked for.
+    pub robust: Option<super::robust::settings::RobustSettings>,
 }
 
 impl Problem {
