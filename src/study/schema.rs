@@ -51,6 +51,7 @@ pub struct StudyFile {
     pub method: Option<super::optimisation::MethodSpec>,
     pub carpet: Option<super::optimisation::CarpetSpec>,
     pub pareto: Option<super::optimisation::ParetoSpec>,
+    pub robust: Option<super::optimisation::robust::RobustSpec>,
     #[serde(default)]
     pub derived: Vec<super::optimisation::DerivedSpec>,
     pub den_hartog: Option<super::optimisation::DenHartogSpec>,

@@ -82,6 +82,7 @@ impl Validator<'_> {
             method: self.file.method.as_ref(),
             carpet: self.file.carpet.as_ref(),
             pareto: self.file.pareto.as_ref(),
+            robust: self.file.robust.as_ref(),
         })?;
         let simulation = match &self.file.simulation {
             Some(spec) => Some(

@@ -13,6 +13,7 @@ mod optimality;
 mod plots;
 mod quantities;
 mod render;
+pub mod robust;
 pub mod run;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

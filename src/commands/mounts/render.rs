@@ -51,6 +51,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     md.heading("Solvers").table(&solvers_table(r));
     super::optimality::section(r, &obj_unit, &mut md);
     super::plots::carpet_and_front(r, &mut out, &mut md)?;
+    let robust_console = r.robust.as_ref().map_or(String::new(), |rr| {
+        super::robust::render(r, rr, &obj_unit, &mut out, &mut md)
+    });
     if let Some(dh) = &r.den_hartog {
         md.heading("Den Hartog's absorber formulas against the numerical optimum");
         md.para(
@@ -79,7 +82,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         sig(r.as_built.objective.value, 5),
         if best.feasible() { "" } else { ", INFEASIBLE" },
         super::optimality::console_text(r, &obj_unit)
-    );
+    ) + &robust_console;
     if let Some(i) = r.beaten_by {
         out.warnings.push(super::optimality::beaten_text(r, i));
     }

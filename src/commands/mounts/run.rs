@@ -117,6 +117,8 @@ pub struct MountsRun<'a> {
     pub den_hartog: Option<DenHartogRun>,
     /// The summary's quantities (modes, decoupled estimates as built), for seeds.
     pub summary: BTreeMap<String, f64>,
+    /// The robust optimum and its Monte Carlo check, when the study has `[robust]`.
+    pub robust: Option<super::robust::RobustRun>,
 }
 
 impl MountsRun<'_> {
@@ -193,6 +195,13 @@ pub fn run_mounts<'a>(
         Some(dh) => Some(den_hartog(&ev, dh, &as_built, best)?),
         None => None,
     };
+    let robust = match &problem.robust {
+        Some(settings) => {
+            progress.stage("robust design");
+            Some(super::robust::run(&ev, settings, best, starts(&ev))?)
+        }
+        None => None,
+    };
     Ok(MountsRun {
         study,
         problem,
@@ -207,6 +216,7 @@ pub fn run_mounts<'a>(
         pareto,
         den_hartog,
         summary: super::super::quantities(study)?.values,
+        robust,
         main,
     })
 }
@@ -228,19 +238,7 @@ fn main_solver(
         algorithm.name(),
         method.starts
     ));
-    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
-    let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];
-    starts.push((
-        StartKind::AsBuilt,
-        clamp(ev.space.to_unit(&ev.space.as_built())),
-    ));
-    let filling = latin_hypercube(ev.space.dimension(), method.starts - 2, method.seed);
-    starts.extend(
-        filling
-            .into_iter()
-            .enumerate()
-            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
-    );
+    let starts = starts(ev);
     let ms = match algorithm {
         Algorithm::NelderMead => multistart(
             ev,
@@ -261,6 +259,31 @@ fn main_solver(
     };
     let outcome = ms.best_outcome.clone();
     Ok((SolverRun { algorithm, outcome }, Some(ms)))
+}
+
+/// The multi-start's starts: the study's start, the as-built design and `starts − 2`
+/// Latin-hypercube points (unit cube).
+fn starts(ev: &Evaluator) -> Vec<(StartKind, Vec<f64>)> {
+    let method = &ev.space.problem.method;
+    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
+    let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];
+    starts.push((
+        StartKind::AsBuilt,
+        clamp(ev.space.to_unit(&ev.space.as_built())),
+    ));
+    let filling = latin_hypercube(
+        ev.space.dimension(),
+        method.starts.saturating_sub(2),
+        method.seed,
+    );
+    starts.extend(
+        filling
+            .into_iter()
+            .enumerate()
+            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
+    );
+    starts.truncate(method.starts.max(1));
+    starts
 }
 
 /// ∂objective/∂x at `best`, per physical unit: the unit-cube gradient over dx/du.

@@ -5,6 +5,7 @@
 
 mod derived;
 mod measure;
+pub(crate) mod robust;
 pub(crate) mod schema;
 mod validate;
 

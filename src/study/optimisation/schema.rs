@@ -195,6 +195,7 @@ pub(crate) struct RawOptimisation<'a> {
     pub(crate) method: Option<&'a MethodSpec>,
     pub(crate) carpet: Option<&'a CarpetSpec>,
     pub(crate) pareto: Option<&'a ParetoSpec>,
+    pub(crate) robust: Option<&'a super::robust::RobustSpec>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -508,6 +508,7 @@ impl Context<'_> {
                 || !raw.constraints.is_empty()
                 || raw.carpet.is_some()
                 || raw.pareto.is_some()
+                || raw.robust.is_some()
             {
                 return self.err(
                     0..0,
@@ -558,6 +559,7 @@ impl Context<'_> {
         }
         let carpet = self.carpet(raw, &variables)?;
         let pareto = self.pareto(raw)?;
+        let robust = self.robust(raw.robust, &variables, objective.case)?;
         Ok(Some(Problem {
             variables,
             objective,
@@ -565,6 +567,7 @@ impl Context<'_> {
             method,
             carpet,
             pareto,
+            robust,
         }))
     }
 }
