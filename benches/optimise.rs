@@ -11,7 +11,12 @@
 //!   over 1–40 Hz) from its start point to convergence.
 //! * `optimise/slp_six_dof`: the main job's SLP run alone (time to optimum).
 //! * `optimise/main_job_six_dof`: `shake::commands::mounts` end to end — as-built evaluation,
-//!   SLP, Nelder–Mead cross-check, 25 × 25 carpet, 5⁴ Pareto sample, report — in memory.
+//!   SLP, Nelder–Mead cross-check, 25 × 25 carpet, 5⁴ Pareto sample, the `[robust]` worst
+//!   case and its two 10 000-sample Monte Carlo checks, report — in memory.
+//! * `robust/worst_case_4`: the study's robust optimisation alone — worst case over its 4
+//!   scattered parameters (16 corners + inner search per design), multi-start SLP from the
+//!   main job's 16 starts; no Monte Carlo.
+//! * `robust/monte_carlo_10000`: one 10 000-sample Monte Carlo check at the start point.
 //!
 //! `benches/compare_optimise.sh` runs this, the binary and the scipy version side by side.
 
@@ -77,5 +82,79 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(optimise, benches);
+/// The six-DOF study's `[robust]` worst case alone, and one Monte Carlo check.
+fn robust_benches(c: &mut Criterion) {
+    use shake::optimise::multistart::{latin_hypercube, multistart, StartKind};
+    use shake::optimise::robust::frf::UncertainFrf;
+    use shake::optimise::robust::{monte_carlo, Robust, MONTE_CARLO_SAMPLES};
+    use shake::optimise::sqp::Slp;
+
+    let six_dof = study("hillman_minx_1968.toml");
+    let main = six_dof.optimisation.as_ref().expect("the main job");
+    let settings = main.robust.as_ref().expect("the study's [robust]");
+    let ev = Evaluator::new(DesignSpace::new(six_dof.baseline(), main));
+    let uncertain = UncertainFrf {
+        space: ev.space.clone(),
+        targets: settings
+            .parameters
+            .iter()
+            .map(|p| p.target.clone())
+            .collect(),
+    };
+    let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
+    let mut starts = vec![
+        (StartKind::Study, clamp(ev.space.to_unit(&ev.space.start()))),
+        (
+            StartKind::AsBuilt,
+            clamp(ev.space.to_unit(&ev.space.as_built())),
+        ),
+    ];
+    let filling = latin_hypercube(
+        ev.space.dimension(),
+        main.method.starts - 2,
+        main.method.seed,
+    );
+    starts.extend(
+        filling
+            .into_iter()
+            .enumerate()
+            .map(|(i, u)| (StartKind::SpaceFilling(i), u)),
+    );
+    let slp = Slp {
+        tolerance: main.method.tolerance,
+        max_iterations: main.method.max_iterations,
+    };
+    let u0 = clamp(ev.space.to_unit(&ev.space.start()));
+
+    let mut g = c.benchmark_group("robust");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(10));
+    g.bench_function("worst_case_4", |b| {
+        b.iter(|| {
+            let robust = Robust::new(
+                &uncertain,
+                settings.uncertain(),
+                settings.formulation.clone(),
+            )
+            .expect("the worst case builds");
+            multistart(&robust, &slp, black_box(starts.clone())).expect("the robust SLP runs")
+        })
+    });
+    g.bench_function("monte_carlo_10000", |b| {
+        b.iter(|| {
+            monte_carlo(
+                &uncertain,
+                black_box(&u0),
+                &settings.uncertain(),
+                MONTE_CARLO_SAMPLES,
+                2,
+            )
+            .expect("the check runs")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(optimise, benches, robust_benches);
 criterion_main!(optimise);

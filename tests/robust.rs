@@ -1,6 +1,10 @@
 //! Robust design (issue 11 item 5): the generic formulations on closed-form problems, the
 //! Monte Carlo check, thread-count identity, and the shipped six-DOF study's `[robust]`.
 
+mod common;
+
+use std::path::{Path, PathBuf};
+
 use shake::optimise::multistart::{multistart, StartKind};
 use shake::optimise::robust::{
     monte_carlo, Formulation, Robust, RobustValue, Scatter, UncertainParameter, UncertainProblem,
@@ -243,4 +247,278 @@ fn robust_runs_are_identical_on_one_and_two_threads() {
             })
     };
     assert_eq!(run(1), run(2));
+}
+
+const SHIPPED: &str = include_str!("../studies/hillman_minx_1968.toml");
+
+/// Write `text` as a study under a fresh scratch folder: (study path, output folder).
+fn scratch_study(name: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = common::scratch_dir(&format!("robust_{name}"));
+    let study = dir.join("study.toml");
+    std::fs::write(&study, text).unwrap();
+    (study, dir.join("out"))
+}
+
+/// The shipped study with each `(from, to)` edit made once.
+fn edited(edits: &[(&str, &str)]) -> String {
+    edits.iter().fold(SHIPPED.to_string(), |t, (a, b)| {
+        common::replaced_once(&t, a, b)
+    })
+}
+
+/// `optimise mounts` refuses the edited study: exit 2, the message at `marker`'s line with
+/// every fragment, nothing written.
+fn assert_bad(name: &str, edits: &[(&str, &str)], marker: &str, fragments: &[&str]) {
+    let text = edited(edits);
+    let (study, out) = scratch_study(name, &text);
+    let line = common::line_of(&text, marker);
+    let s = study.display().to_string();
+    let o = out.display().to_string();
+    let mut want = vec![format!("{s}:{line}:")];
+    want.extend(fragments.iter().map(|f| f.to_string()));
+    let want: Vec<&str> = want.iter().map(String::as_str).collect();
+    common::assert_refused(name, &["mounts", &s, "--out", &o], &out, &want);
+}
+
+const FRONT_RUBBER: &str =
+    "connectors = [\"engine_mount_front\"]\nscatter = { uniform_percent = 15 }";
+const REAR_RUBBER: &str =
+    "connectors = [\"engine_mount_rear\"]\nscatter = { uniform_percent = 15 }";
+const WORST: &str = "formulation = \"worst_case\"";
+const K: &str = "k = 3                                #";
+
+#[test]
+fn an_unknown_parameter_is_refused_with_the_names() {
+    assert_bad(
+        "unknown_variable",
+        &[(
+            "variable = \"hydraulic_front\"",
+            "variable = \"hydraulic_middle\"",
+        )],
+        "hydraulic_middle",
+        &[
+            "robust.parameters[2].variable",
+            "unknown design variable `hydraulic_middle`",
+            "hydraulic_rear",
+        ],
+    );
+    assert_bad(
+        "unknown_connector",
+        &[(
+            REAR_RUBBER,
+            "connectors = [\"engine_mount_middle\"]\nscatter = { uniform_percent = 15 }",
+        )],
+        "engine_mount_middle",
+        &[
+            "robust.parameters[1].connectors",
+            "engine_mount_middle",
+            "engine_mount_rear",
+        ],
+    );
+}
+
+#[test]
+fn a_scatter_of_100_percent_or_more_is_refused() {
+    for (name, v) in [
+        ("scatter_100", "100"),
+        ("scatter_150", "150"),
+        ("scatter_0", "0"),
+    ] {
+        let to =
+            format!("connectors = [\"engine_mount_front\"]\nscatter = {{ uniform_percent = {v} }}");
+        assert_bad(
+            name,
+            &[(FRONT_RUBBER, &to)],
+            &format!("uniform_percent = {v} }}"),
+            &[
+                "robust.parameters[0].scatter.uniform_percent",
+                "below 100 %",
+                &format!("found {v}"),
+            ],
+        );
+    }
+    assert_bad(
+        "sigma_too_wide",
+        &[(
+            "scatter = { normal_sigma_percent = 5 }\n\n[[robust.parameters]]",
+            "scatter = { normal_sigma_percent = 25 }\n\n[[robust.parameters]]",
+        )],
+        "normal_sigma_percent = 25",
+        &["normal_sigma_percent", "at most 20 %", "found 25"],
+    );
+}
+
+#[test]
+fn a_reliability_outside_zero_to_one_is_refused() {
+    for (name, r, found) in [
+        ("reliability_1", "1.0", "1"),
+        ("reliability_0", "0", "0"),
+        ("reliability_neg", "-0.5", "-0.5"),
+    ] {
+        let to = format!("formulation = \"mean_plus_k_sigma\"\nreliability = {r}");
+        assert_bad(
+            name,
+            &[(WORST, &to)],
+            &format!("reliability = {r}"),
+            &[
+                "robust.reliability",
+                "strictly between 0 and 1",
+                &format!("found {found}"),
+            ],
+        );
+    }
+    // A worst case holds over its whole box: a reliability there is refused, not ignored.
+    assert_bad(
+        "reliability_worst_case",
+        &[(WORST, "formulation = \"worst_case\"\nreliability = 0.9")],
+        "reliability = 0.9",
+        &["robust.reliability", "mean_plus_k_sigma"],
+    );
+}
+
+#[test]
+fn a_negative_k_is_refused() {
+    assert_bad(
+        "k_negative",
+        &[(K, "k = -1 #")],
+        "k = -1",
+        &["robust.k", "k ≥ 0", "found -1"],
+    );
+}
+
+#[test]
+fn samples_of_zero_or_past_the_limit_are_refused() {
+    for (name, n) in [("samples_0", "0"), ("samples_1025", "1025")] {
+        let to = format!("formulation = \"mean_plus_k_sigma\"\nsamples = {n}");
+        assert_bad(
+            name,
+            &[(WORST, &to)],
+            &format!("samples = {n}"),
+            &["robust.samples", "2 to 1024 samples", &format!("found {n}")],
+        );
+    }
+}
+
+#[test]
+fn a_duplicate_parameter_is_refused() {
+    assert_bad(
+        "duplicate_name",
+        &[(
+            "name = \"rear_mount_rubber\"",
+            "name = \"front_mount_rubber\"",
+        )],
+        "# k2's rubber",
+        &[
+            "robust.parameters[1].name",
+            "`front_mount_rubber` is defined twice",
+        ],
+    );
+    assert_bad(
+        "duplicate_quantity",
+        &[(REAR_RUBBER, FRONT_RUBBER)],
+        "# k2's rubber",
+        &[
+            "robust.parameters[1]",
+            "parameter `front_mount_rubber` already scatters",
+        ],
+    );
+}
+
+#[test]
+fn a_parameter_on_a_quantity_a_variable_sets_is_refused() {
+    // hydraulic_front adds damping on the front mount: a factor on the study's rate would be
+    // lost under the design, so the designed value itself must scatter.
+    assert_bad(
+        "damping_of_designed_connector",
+        &[(
+            "target = \"stiffness\"\nconnectors = [\"engine_mount_front\"]",
+            "target = \"damping\"\nconnectors = [\"engine_mount_front\"]",
+        )],
+        "connectors = [\"engine_mount_front\"]\nscatter",
+        &[
+            "robust.parameters[0].connectors",
+            "`hydraulic_front` sets this damping outright",
+            "variable = \"hydraulic_front\"",
+        ],
+    );
+    // A designed value scatters about the design: an absolute σ has no fixed nominal.
+    assert_bad(
+        "absolute_sigma_on_variable",
+        &[(
+            "scatter = { normal_sigma_percent = 5 }\n\n[[robust.parameters]]",
+            "scatter = { normal_sigma = 2 }\n\n[[robust.parameters]]",
+        )],
+        "normal_sigma = 2",
+        &[
+            "robust.parameters[2].scatter.normal_sigma",
+            "normal_sigma_percent",
+        ],
+    );
+}
+
+/// The shipped study with 2 starts, no cross-check, carpet or front (its `[robust]` as
+/// shipped), run on `threads` threads: robust.csv's text.
+fn shipped_robust_csv(threads: usize) -> String {
+    let text = edited(&[
+        ("cross_checks = [\"nelder-mead\"]", "starts = 2"),
+        ("[carpet]\nx = \"mount_stiffness_scale\"\ny = \"hydraulic_front\"\nresolution = 25\n", ""),
+        ("[pareto]\ncomfort = { output = \"body_z\", band_hz = [0.5, 20] }\nsafety = { output = \"front_wheel_travel\", band_hz = [0.5, 20] }\npoints = 5\n", ""),
+    ]);
+    let (study, out) = scratch_study(&format!("shipped_{threads}"), &text);
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_optimise"))
+        .args([
+            "mounts",
+            &study.display().to_string(),
+            "--out",
+            &out.display().to_string(),
+        ])
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .output()
+        .unwrap();
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    std::fs::read_to_string(Path::new(&out).join("robust.csv")).unwrap()
+}
+
+#[test]
+fn the_shipped_robust_optimum_meets_its_stated_reliability_identically_on_one_and_two_threads() {
+    let one = shipped_robust_csv(1);
+    assert_eq!(
+        one,
+        shipped_robust_csv(2),
+        "robust.csv differs between 1 and 2 threads"
+    );
+    let cell = |name: &str, stat: &str| -> f64 {
+        one.lines()
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .find(|c| c[0] == name && c[1] == stat)
+            .unwrap_or_else(|| panic!("no row {name},{stat}"))[3]
+            .parse()
+            .unwrap()
+    };
+    for c in [
+        "engine_travel.engine_mount_front",
+        "engine_travel.engine_mount_rear",
+        "engine_isolation",
+    ] {
+        let (achieved, stated) = (cell(c, "mc_reliability"), cell(c, "stated_reliability"));
+        assert!(
+            achieved >= stated,
+            "{c}: Monte Carlo reliability {achieved} < stated {stated}"
+        );
+        // Inside the box the robust constraint holds: its worst case is feasible.
+        assert!(cell(c, "worst_case") <= 1e-9, "{c}");
+    }
+    // The nominal optimum sits on the travel limits, so scatter breaks them about half the time:
+    // the robust design is what buys the reliability.
+    let nominal: f64 = one
+        .lines()
+        .find(|l| l.starts_with("engine_travel.engine_mount_front,mc_reliability"))
+        .and_then(|l| l.split(',').nth(2))
+        .and_then(|v| v.parse().ok())
+        .unwrap();
+    assert!(nominal < 0.9, "nominal optimum's reliability {nominal}");
 }
