@@ -52,7 +52,12 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     super::optimality::section(r, &obj_unit, &mut md);
     super::plots::carpet_and_front(r, &mut out, &mut md)?;
     let robust_console = r.robust.as_ref().map_or(String::new(), |rr| {
-        super::robust::render(r, rr, &obj_unit, &mut out, &mut md)
+        let nominal = super::robust::Nominal {
+            study: r.study,
+            problem: r.problem,
+            best: r.best(),
+        };
+        super::robust::render(&nominal, rr, &obj_unit, &mut out, &mut md)
     });
     if let Some(dh) = &r.den_hartog {
         md.heading("Den Hartog's absorber formulas against the numerical optimum");

@@ -24,7 +24,19 @@ use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 
 use super::super::JobError;
-use super::run::MountsRun;
+use crate::optimise::problem::Problem;
+use crate::study::Study;
+
+/// What the robust report sets the robust optimum beside (the nominal run's study, problem
+/// and optimum).
+pub struct Nominal<'a> {
+    /// The study.
+    pub study: &'a Study,
+    /// Its problem.
+    pub problem: &'a Problem,
+    /// The nominal optimum.
+    pub best: &'a Evaluation,
+}
 
 /// A robust design's record.
 pub type Design = RobustDesign<FrfScenario>;
@@ -139,7 +151,7 @@ fn scatter_text(s: &Scatter) -> String {
     }
 }
 
-fn target_text(r: &MountsRun, t: &ParameterTarget) -> String {
+fn target_text(r: &Nominal, t: &ParameterTarget) -> String {
     let names = |cs: &[usize]| {
         cs.iter()
             .map(|&c| r.study.network.connectors[c].name.as_str())
@@ -154,10 +166,10 @@ fn target_text(r: &MountsRun, t: &ParameterTarget) -> String {
 }
 
 /// The rows of robust.csv: (name, statistic, nominal optimum, robust optimum, unit).
-fn rows(r: &MountsRun, rr: &RobustRun, obj_unit: &str) -> Vec<[String; 5]> {
+fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<[String; 5]> {
     let best = rr.best();
     let stat = statistic(&rr.settings.formulation);
-    let nominal = r.best();
+    let nominal = r.best;
     let mut out = Vec::new();
     let mut row = |name: &str, s: &str, a: f64, b: f64, unit: &str| {
         out.push([name.into(), s.into(), num(a), num(b), unit.into()]);
@@ -241,7 +253,7 @@ fn rows(r: &MountsRun, rr: &RobustRun, obj_unit: &str) -> Vec<[String; 5]> {
 
 /// robust.csv and the report's section; returns the stdout table.
 pub fn render(
-    r: &MountsRun,
+    r: &Nominal,
     rr: &RobustRun,
     obj_unit: &str,
     out: &mut Artifacts,
@@ -311,13 +323,13 @@ pub fn render(
     console(r, rr)
 }
 
-fn console(r: &MountsRun, rr: &RobustRun) -> String {
+fn console(r: &Nominal, rr: &RobustRun) -> String {
     let best = rr.best();
     let mut t = Table::new(&["robust", "nominal optimum", "robust optimum"]);
     for (i, v) in r.problem.variables.iter().enumerate() {
         t.push(vec![
             v.name.clone(),
-            sig(r.best().x[i], 4),
+            sig(r.best.x[i], 4),
             sig(rr.nominal_at_robust.x[i], 4),
         ]);
     }
