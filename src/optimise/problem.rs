@@ -304,6 +304,8 @@ pub struct Problem {
     pub carpets: Vec<Carpet>,
     /// Pareto front, if asked for.
     pub pareto: Option<Pareto>,
+    /// Robust design (`[robust]`), if asked for.
+    pub robust: Option<super::robust::settings::RobustSettings>,
 }
 
 impl Problem {

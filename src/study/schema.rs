@@ -52,6 +52,7 @@ pub struct StudyFile {
     #[serde(default)]
     pub carpet: Vec<super::optimisation::CarpetSpec>,
     pub pareto: Option<super::optimisation::ParetoSpec>,
+    pub robust: Option<super::optimisation::robust::RobustSpec>,
     #[serde(default)]
     pub derived: Vec<super::optimisation::DerivedSpec>,
     pub den_hartog: Option<super::optimisation::DenHartogSpec>,

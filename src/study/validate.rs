@@ -84,6 +84,7 @@ impl Validator<'_> {
             method: self.file.method.as_ref(),
             carpets: &self.file.carpet,
             pareto: self.file.pareto.as_ref(),
+            robust: self.file.robust.as_ref(),
         })?;
         let simulation = match &self.file.simulation {
             Some(spec) => Some(

@@ -15,6 +15,7 @@ mod optimality;
 mod plots;
 mod quantities;
 mod render;
+pub mod robust;
 pub mod run;
 mod views;
 

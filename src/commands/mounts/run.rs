@@ -79,6 +79,8 @@ pub struct MountsRun<'a> {
     pub den_hartog: Option<DenHartogRun>,
     /// The summary's quantities (modes, decoupled estimates as built), for seeds.
     pub summary: BTreeMap<String, f64>,
+    /// The robust optimum and its Monte Carlo check, when the study has `[robust]`.
+    pub robust: Option<super::robust::RobustRun>,
 }
 
 impl MountsRun<'_> {
@@ -162,6 +164,13 @@ pub fn run_mounts<'a>(
         Some(dh) => Some(den_hartog(&ev, dh, &as_built, best)?),
         None => None,
     };
+    let robust = match &problem.robust {
+        Some(settings) => {
+            progress.stage("robust design");
+            Some(super::robust::run(&ev, settings, best, start_points(&ev))?)
+        }
+        None => None,
+    };
     Ok(MountsRun {
         study,
         problem,
@@ -176,6 +185,7 @@ pub fn run_mounts<'a>(
         pareto,
         den_hartog,
         summary: super::super::quantities(study)?.values,
+        robust,
         main,
     })
 }

@@ -201,6 +201,7 @@ pub(crate) struct RawOptimisation<'a> {
     pub(crate) method: Option<&'a MethodSpec>,
     pub(crate) carpets: &'a [CarpetSpec],
     pub(crate) pareto: Option<&'a ParetoSpec>,
+    pub(crate) robust: Option<&'a super::robust::RobustSpec>,
 }
 
 #[derive(Debug, Deserialize)]

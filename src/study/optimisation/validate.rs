@@ -473,6 +473,7 @@ impl Context<'_> {
                 || !raw.constraints.is_empty()
                 || !raw.carpets.is_empty()
                 || raw.pareto.is_some()
+                || raw.robust.is_some()
             {
                 return self.err(
                     0..0,
@@ -523,6 +524,7 @@ impl Context<'_> {
         }
         let carpets = self.carpets(raw, &variables)?;
         let pareto = self.pareto(raw, &variables)?;
+        let robust = self.robust(raw.robust, &variables, objective.case)?;
         Ok(Some(Problem {
             variables,
             objective,
@@ -530,6 +532,7 @@ impl Context<'_> {
             method,
             carpets,
             pareto,
+            robust,
         }))
     }
 }
