@@ -17,6 +17,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 use shake::commands::powertrain::LAYOUT_SLP;
 use shake::optimise::powertrain::optimise_layout;
+use shake::optimise::kkt::kkt;
 use shake::optimise::SmoothProblem;
 use shake::study::powertrain::PowertrainStudy;
 
@@ -42,6 +43,9 @@ fn benches(c: &mut Criterion) {
     g.bench_function("linearise_21", |b| {
         b.iter(|| black_box(p.linearise(black_box(&d)).unwrap()))
     });
+    g.bench_function("kkt_21", |b| {
+        b.iter(|| black_box(kkt(p, black_box(&d)).unwrap()))
+    });
     g.sample_size(10);
     g.bench_function("optimise_21_vars_16_starts", |b| {
         b.iter(|| black_box(optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap()))
@@ -54,6 +58,31 @@ fn benches(c: &mut Criterion) {
         -p.objective(&out.as_built),
         p.feasible(&out.best)
     );
+    for (k, (f, v, why, n)) in out.starts.iter().enumerate() {
+        println!("start {k:2}: least KED {:.6}, violation {v:.1e}, {n} evaluations, {why}", -f);
+    }
+    let t = std::time::Instant::now();
+    let c = cpu_seconds();
+    let runs = 5;
+    for _ in 0..runs {
+        black_box(optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap());
+    }
+    println!(
+        "one run: {:.3} s wall, {:.3} s CPU (mean of {runs})",
+        t.elapsed().as_secs_f64() / runs as f64,
+        (cpu_seconds() - c) / runs as f64
+    );
+}
+
+/// User + system CPU time of this process, s (Linux /proc; 0 elsewhere).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .map_or(Vec::new(), |(_, r)| r.split_whitespace().collect());
+    let tick = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(0.0);
+    // utime and stime are fields 14 and 15 of stat(5), 11 and 12 after the command name.
+    (tick(11) + tick(12)) / 100.0
 }
 
 criterion_group!(powertrain, benches);

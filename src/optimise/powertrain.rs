@@ -18,11 +18,9 @@
 //! `optimise::sqp`; used by `study::powertrain` and `commands::powertrain`.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use rayon::prelude::*;
-
+use super::multistart::{multistart, StartKind};
 use super::smooth::{Linearisation, SmoothProblem};
-use super::solver::{NoProgress, Outcome, Solver};
-use super::sqp::Slp;
+use super::solver::Solver;
 use super::OptimiseError;
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialSystem};
@@ -434,6 +432,10 @@ pub struct LayoutOutcome {
     pub best: LayoutDesign,
     /// Per start: (objective, violation, termination text, evaluations).
     pub starts: Vec<(f64, f64, String, usize)>,
+    /// Starts that ended feasible within [`super::multistart::BASIN_TOLERANCE`] of the best objective.
+    pub in_best_basin: usize,
+    /// Why the best start's solver stopped.
+    pub termination: String,
 }
 
 /// Radical inverse of `k` in base `b` (Halton).
@@ -476,50 +478,58 @@ pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
     out
 }
 
-fn better(problem: &LayoutProblem, a: &LayoutDesign, b: &LayoutDesign) -> bool {
-    match (problem.feasible(a), problem.feasible(b)) {
-        (true, false) => true,
-        (false, true) => false,
-        (true, true) => problem.objective(a) < problem.objective(b),
-        (false, false) => problem.violation(a) < problem.violation(b),
-    }
-}
-
-/// SLP from every start, in parallel; the best design any start reached.
-pub fn optimise_layout(
+/// The solver from every start ([`starts`]: as built, then Halton points) through the shared
+/// multi-start ([`multistart`]: rayon, each result at its own index); the best design any start
+/// reached, never worse than the as-built one.
+pub fn optimise_layout<S: Solver<LayoutProblem> + Sync>(
     problem: &LayoutProblem,
     count: usize,
-    slp: &Slp,
+    solver: &S,
 ) -> Result<LayoutOutcome, OptimiseError> {
     let as_built = problem.evaluate_system(problem.base.clone(), &problem.as_built())?;
-    let runs: Vec<Result<Outcome<LayoutDesign>, OptimiseError>> = starts(problem, count.max(1))
-        .par_iter()
-        .map(|u| {
-            let start = problem.evaluate_unit(u)?;
-            slp.minimise(problem, &start, &mut NoProgress)
+    let points = starts(problem, count.max(1))
+        .into_iter()
+        .enumerate()
+        .map(|(k, u)| {
+            let kind = if k == 0 {
+                StartKind::AsBuilt
+            } else {
+                StartKind::SpaceFilling(k - 1)
+            };
+            (kind, u)
         })
         .collect();
-    let mut best = as_built.clone();
-    let mut summary = Vec::new();
-    for r in runs {
-        match r {
-            Ok(o) => {
-                summary.push((
-                    problem.objective(&o.best),
-                    problem.violation(&o.best),
-                    o.termination.to_string(),
-                    o.evaluations,
-                ));
-                if better(problem, &o.best, &best) {
-                    best = o.best;
-                }
-            }
-            Err(e) => summary.push((f64::NAN, f64::NAN, format!("failed: {e}"), 0)),
-        }
+    let ms = multistart(problem, solver, points)?;
+    let starts = ms
+        .runs
+        .iter()
+        .map(|r| match &r.outcome {
+            Ok(o) => (
+                problem.objective(&o.best),
+                problem.violation(&o.best),
+                o.termination.to_string(),
+                o.evaluations,
+            ),
+            Err(e) => (f64::NAN, f64::NAN, format!("failed: {e}"), 0),
+        })
+        .collect();
+    let mut best = ms.best_outcome.best;
+    // Start 0 is the as-built layout evaluated through the unit cube; the record evaluated
+    // from the base itself stands when no start improved on it.
+    let improved = match (problem.feasible(&best), problem.feasible(&as_built)) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => problem.objective(&best) < problem.objective(&as_built),
+        (false, false) => problem.violation(&best) < problem.violation(&as_built),
+    };
+    if !improved {
+        best = as_built.clone();
     }
     Ok(LayoutOutcome {
         as_built,
         best,
-        starts: summary,
+        starts,
+        in_best_basin: ms.in_best_basin,
+        termination: ms.best_outcome.termination.to_string(),
     })
 }

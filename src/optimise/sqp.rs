@@ -85,6 +85,19 @@ pub(crate) fn solve_lp(
     delta: f64,
     accuracy: Accuracy,
 ) -> Subproblem {
+    solve_qp(lin, u, f0, delta, accuracy, None)
+}
+
+/// The LP of the module docs plus ½ duᵀ B du in its objective when `curvature` gives B
+/// (n × n, column-major, symmetric positive semi-definite): the QP of [`QuasiNewtonSlp`].
+fn solve_qp(
+    lin: &Linearisation,
+    u: &[f64],
+    f0: f64,
+    delta: f64,
+    accuracy: Accuracy,
+    curvature: Option<&[f64]>,
+) -> Subproblem {
     let n = u.len();
     let mc = lin.constraints.len();
     let nz = n + 1 + mc;
@@ -137,11 +150,40 @@ pub(crate) fn solve_lp(
     for qi in q.iter_mut().skip(n + 1) {
         *qi = PENALTY;
     }
-    solve_linear_program(&a, &b, &q, n, accuracy)
+    let p = match curvature {
+        // Clarabel takes P's upper triangle.
+        Some(h) => {
+            let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
+            for c in 0..n {
+                for r in 0..=c {
+                    if h[r + c * n] != 0.0 {
+                        pr.push(r);
+                        pc.push(c);
+                        pv.push(h[r + c * n]);
+                    }
+                }
+            }
+            CscMatrix::new_from_triplets(nz, nz, pr, pc, pv)
+        }
+        None => CscMatrix::new_from_triplets(nz, nz, Vec::new(), Vec::new(), Vec::new()),
+    };
+    let mut out = solve_program(&p, &a, &b, &q, n, accuracy);
+    if let (Some(h), Subproblem::Solved(lp)) = (curvature, &mut out) {
+        lp.model_merit += 0.5 * quadratic(h, &lp.du);
+    }
+    out
 }
 
-/// Solve min qᵀz s.t. A z ≤ b with clarabel (A z + s = b, s ≥ 0); z = (du, t, slacks), `n`
-/// design variables first.
+/// xᵀ H x for H n × n column-major.
+fn quadratic(h: &[f64], x: &[f64]) -> f64 {
+    let n = x.len();
+    (0..n)
+        .map(|c| x[c] * (0..n).map(|r| h[r + c * n] * x[r]).sum::<f64>())
+        .sum()
+}
+
+/// Solve min qᵀz s.t. A z ≤ b with clarabel (see [`solve_program`]), no quadratic term.
+#[cfg(test)]
 fn solve_linear_program(
     a: &CscMatrix<f64>,
     b: &[f64],
@@ -151,6 +193,19 @@ fn solve_linear_program(
 ) -> Subproblem {
     let nz = q.len();
     let p = CscMatrix::new_from_triplets(nz, nz, Vec::new(), Vec::new(), Vec::new());
+    solve_program(&p, a, b, q, n, accuracy)
+}
+
+/// Solve min ½zᵀPz + qᵀz s.t. A z ≤ b with clarabel (A z + s = b, s ≥ 0); z = (du, t,
+/// slacks), `n` design variables first.
+fn solve_program(
+    p: &CscMatrix<f64>,
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    q: &[f64],
+    n: usize,
+    accuracy: Accuracy,
+) -> Subproblem {
     let mut builder = DefaultSettingsBuilder::default();
     builder.verbose(false);
     if accuracy == Accuracy::Duals {
@@ -164,7 +219,7 @@ fn solve_linear_program(
         Err(e) => return Subproblem::Failed(format!("clarabel settings: {e}")),
     };
     let cones = [NonnegativeConeT(b.len())];
-    let mut solver = match DefaultSolver::new(&p, q, a, b, &cones, settings) {
+    let mut solver = match DefaultSolver::new(p, q, a, b, &cones, settings) {
         Ok(s) => s,
         Err(e) => return Subproblem::Failed(format!("clarabel: {e}")),
     };
@@ -212,6 +267,44 @@ impl<P: SmoothProblem> Solver<P> for Slp {
     }
 }
 
+/// The SLP with curvature (Fletcher's Sℓ₁QP with a quasi-Newton Hessian): the subproblem of
+/// the module docs gains ½ duᵀ B du, B a damped-BFGS (Powell 1978) model of the Hessian of the
+/// Lagrangian Σ λ_k h_k/f0 + Σ μ_il g_il, updated after every accepted step from the change
+/// in its gradient with the subproblem's duals as multipliers; B starts at zero (the first
+/// step is the SLP's) and is scaled by yᵀy/sᵀy at its first update (Nocedal & Wright
+/// eq. 6.20). Trust region, merit and tests are the SLP's. On an optimum inside the box (a
+/// smooth maximum such as a KED near 100 %) the LP's steps go to the trust-region edge and
+/// its convergence is slow; the curvature term makes the step the Newton step there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QuasiNewtonSlp {
+    /// Trust radius and predicted-reduction tolerance, unit-cube units.
+    pub tolerance: f64,
+    /// Iteration limit.
+    pub max_iterations: usize,
+}
+
+impl<P: SmoothProblem> Solver<P> for QuasiNewtonSlp {
+    fn name(&self) -> &'static str {
+        "sqp-bfgs"
+    }
+
+    fn minimise(
+        &self,
+        problem: &P,
+        start: &P::Design,
+        progress: &mut dyn Progress,
+    ) -> Result<Outcome<P::Design>, OptimiseError> {
+        run(
+            problem,
+            start,
+            self.tolerance,
+            self.max_iterations,
+            true,
+            progress,
+        )
+    }
+}
+
 /// Run the SLP from the evaluated design `start` (counted as the first evaluation).
 pub fn minimise<P: SmoothProblem>(
     problem: &P,
@@ -220,19 +313,123 @@ pub fn minimise<P: SmoothProblem>(
     max_iterations: usize,
     progress: &mut dyn Progress,
 ) -> Result<Outcome<P::Design>, OptimiseError> {
+    run(problem, start, tolerance, max_iterations, false, progress)
+}
+
+/// ∇ of the Lagrangian Σ λ_k h_k/f0 + Σ μ_il g_il with the subproblem's duals `z` (rows in
+/// [`Lp::duals`] order); `None` when `lin` has a different number of points than `z` covers.
+fn lagrangian_gradient(lin: &Linearisation, z: &[f64], f0: f64, n: usize) -> Option<Vec<f64>> {
+    let rows = lin.objective.len() + lin.constraints.iter().map(|c| c.len() + 1).sum::<usize>();
+    if z.len() != rows + 2 * n {
+        return None;
+    }
+    let mut g = vec![0.0; n];
+    let mut row = 0;
+    for (_, grad) in &lin.objective {
+        for (s, d) in g.iter_mut().zip(grad) {
+            *s += z[row] * d / f0;
+        }
+        row += 1;
+    }
+    for points in &lin.constraints {
+        for (_, grad) in points {
+            for (s, d) in g.iter_mut().zip(grad) {
+                *s += z[row] * d;
+            }
+            row += 1;
+        }
+        row += 1;
+    }
+    Some(g)
+}
+
+/// Damped BFGS update of `b` (n × n column-major) with step `s` and gradient change `y`
+/// (Powell's damping keeps B positive definite: sᵀy ≥ 0.2 sᵀBs).
+fn bfgs_update(b: &mut [f64], s: &[f64], y: &[f64], first: bool) {
+    let n = s.len();
+    let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, z)| x * z).sum::<f64>();
+    let (sy, yy) = (dot(s, y), dot(y, y));
+    if first {
+        if sy <= 0.0 || yy <= 0.0 {
+            return;
+        }
+        b.iter_mut().for_each(|x| *x = 0.0);
+        for i in 0..n {
+            b[i + i * n] = yy / sy;
+        }
+    }
+    let bs: Vec<f64> = (0..n)
+        .map(|r| (0..n).map(|c| b[r + c * n] * s[c]).sum())
+        .collect();
+    let sbs = dot(s, &bs);
+    if sbs <= 0.0 {
+        return;
+    }
+    let theta = if sy >= 0.2 * sbs {
+        1.0
+    } else {
+        0.8 * sbs / (sbs - sy)
+    };
+    let r: Vec<f64> = y
+        .iter()
+        .zip(&bs)
+        .map(|(yi, bi)| theta * yi + (1.0 - theta) * bi)
+        .collect();
+    let sr = dot(s, &r);
+    if sr <= 0.0 {
+        return;
+    }
+    for c in 0..n {
+        for q in 0..n {
+            b[q + c * n] += r[q] * r[c] / sr - bs[q] * bs[c] / sbs;
+        }
+    }
+}
+
+/// The SLP loop; with `curvature` the quadratic term of [`QuasiNewtonSlp`].
+fn run<P: SmoothProblem>(
+    problem: &P,
+    start: &P::Design,
+    tolerance: f64,
+    max_iterations: usize,
+    curvature: bool,
+    progress: &mut dyn Progress,
+) -> Result<Outcome<P::Design>, OptimiseError> {
     let mut u = problem.position(start);
     let mut e = start.clone();
+    let n = u.len();
     let f0 = problem.objective(&e).abs().max(f64::MIN_POSITIVE);
     let mut delta: f64 = 0.25;
     let mut evaluations = 1;
     let mut history = vec![(0, problem.objective(&e), problem.violation(&e), delta)];
     let mut termination = Termination::IterationLimit;
     let mut iterations = 0;
+    // The linearisation at `e` (kept over rejected steps: `e` has not moved).
+    let mut lin = None;
+    let mut hessian = vec![0.0; n * n];
+    let mut hessian_started = false;
+    // After an accepted step: the step, the duals and linearisation it was taken from.
+    let mut last: Option<(Vec<f64>, Vec<f64>, Linearisation)> = None;
     for it in 1..=max_iterations {
         iterations = it;
         progress.tick(it, problem.objective(&e));
-        let lin = problem.linearise(&e)?;
-        let lp = match solve_lp(&lin, &u, f0, delta, Accuracy::Step) {
+        let here_lin = match lin.take() {
+            Some(l) => l,
+            None => problem.linearise(&e)?,
+        };
+        if let Some((step, z, before)) = last.take() {
+            let grads = (
+                lagrangian_gradient(&here_lin, &z, f0, n),
+                lagrangian_gradient(&before, &z, f0, n),
+            );
+            if let (Some(now), Some(then)) = grads {
+                let y: Vec<f64> = now.iter().zip(&then).map(|(a, b)| a - b).collect();
+                bfgs_update(&mut hessian, &step, &y, !hessian_started);
+                hessian_started = true;
+            }
+        }
+        let b = (curvature && hessian_started).then_some(hessian.as_slice());
+        let lp = match solve_qp(&here_lin, &u, f0, delta, Accuracy::Step, b) {
             Subproblem::Solved(lp) => lp,
             Subproblem::Failed(message) => {
                 termination = Termination::SubproblemFailed { message };
@@ -241,6 +438,7 @@ pub fn minimise<P: SmoothProblem>(
             // A smaller trust region may give clarabel an LP it can solve.
             Subproblem::Unsolved(status) => {
                 delta *= 0.3;
+                lin = Some(here_lin);
                 if delta < tolerance {
                     termination = Termination::Stalled {
                         reason: format!(
@@ -270,6 +468,10 @@ pub fn minimise<P: SmoothProblem>(
         let actual = here - merit(problem, &en, f0);
         let step = lp.du.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
         if actual >= 0.1 * predicted {
+            if curvature {
+                let s: Vec<f64> = un.iter().zip(&u).map(|(a, b)| a - b).collect();
+                last = Some((s, lp.duals, here_lin));
+            }
             u = un;
             e = en;
             if actual >= 0.75 * predicted && step >= 0.9 * delta {
@@ -277,6 +479,7 @@ pub fn minimise<P: SmoothProblem>(
             }
         } else {
             delta *= 0.3;
+            lin = Some(here_lin);
         }
         history.push((it, problem.objective(&e), problem.violation(&e), delta));
         if delta < tolerance {

@@ -10,7 +10,7 @@ use crate::analysis::powertrain::{
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialModel, SpatialSystem};
 use crate::optimise::powertrain::{optimise_layout, LayoutOutcome};
-use crate::optimise::sqp::Slp;
+use crate::optimise::sqp::QuasiNewtonSlp;
 use crate::study::powertrain::{Band, PowertrainStudy};
 
 use super::JobError;
@@ -94,9 +94,10 @@ fn nearest_axis_angle(system: &SpatialSystem, tra: &TorqueRollAxis) -> Option<f6
     )
 }
 
-/// The SLP of the layout optimisation: the least KED is flat near 100 %, where smaller steps
-/// buy nothing an engineer can use, so 10⁻⁵ of the unit cube and 100 iterations per start.
-pub const LAYOUT_SLP: Slp = Slp {
+/// The solver of the layout optimisation: the SLP with a quasi-Newton curvature term, since
+/// the least KED has its optimum inside the box (a smooth maximum near 100 %) where the pure
+/// LP's steps only reach it slowly; 10⁻⁵ of the unit cube, 100 iterations per start.
+pub const LAYOUT_SLP: QuasiNewtonSlp = QuasiNewtonSlp {
     tolerance: 1e-5,
     max_iterations: 100,
 };
