@@ -16,8 +16,8 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 use shake::commands::powertrain::LAYOUT_SLP;
-use shake::optimise::powertrain::optimise_layout;
 use shake::optimise::kkt::kkt;
+use shake::optimise::powertrain::optimise_layout;
 use shake::optimise::SmoothProblem;
 use shake::study::powertrain::PowertrainStudy;
 
@@ -59,19 +59,27 @@ fn benches(c: &mut Criterion) {
         p.feasible(&out.best)
     );
     for (k, (f, v, why, n)) in out.starts.iter().enumerate() {
-        println!("start {k:2}: least KED {:.6}, violation {v:.1e}, {n} evaluations, {why}", -f);
+        println!(
+            "start {k:2}: least KED {:.6}, violation {v:.1e}, {n} evaluations, {why}",
+            -f
+        );
     }
-    let t = std::time::Instant::now();
-    let c = cpu_seconds();
-    let runs = 5;
-    for _ in 0..runs {
-        black_box(optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap());
+    // Best of five whole runs on one thread and on two (wall and this process's CPU time),
+    // for benches/compare_powertrain.sh to set beside scipy's best of its runs.
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a rayon pool");
+        let (mut wall, mut cpu) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..5 {
+            let (t, c) = (std::time::Instant::now(), cpu_seconds());
+            pool.install(|| black_box(optimise_layout(p, layout.starts, &LAYOUT_SLP).unwrap()));
+            wall = wall.min(t.elapsed().as_secs_f64());
+            cpu = cpu.min(cpu_seconds() - c);
+        }
+        println!("rust {threads} thread(s): best of 5 {wall:.4} s wall, {cpu:.3} s CPU");
     }
-    println!(
-        "one run: {:.3} s wall, {:.3} s CPU (mean of {runs})",
-        t.elapsed().as_secs_f64() / runs as f64,
-        (cpu_seconds() - c) / runs as f64
-    );
 }
 
 /// User + system CPU time of this process, s (Linux /proc; 0 elsewhere).
@@ -80,7 +88,12 @@ fn cpu_seconds() -> f64 {
     let fields: Vec<&str> = stat
         .rsplit_once(')')
         .map_or(Vec::new(), |(_, r)| r.split_whitespace().collect());
-    let tick = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok()).unwrap_or(0.0);
+    let tick = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
     // utime and stime are fields 14 and 15 of stat(5), 11 and 12 after the command name.
     (tick(11) + tick(12)) / 100.0
 }

@@ -6,15 +6,17 @@ frequency constraints, 16 starts), builds the same 6-DOF model (positive-product
 tensor, mount stiffness R diag(k) R^T, point map [I, -[r]x]), solves each design with
 scipy.linalg.eigh(K, M), reads the KED in the torque-roll-axis frame, and runs SLSQP (finite-
 difference gradients, scipy's default) from the same starts as the Rust run: the as-built point,
-then Halton points in prime bases. Prints the time to optimum and, if criterion has run, the
-ratio to the Rust time (target/criterion/powertrain/optimise_21_vars_16_starts).
+then Halton points in prime bases. SLSQP's own stopping test (ftol 1e-9 on the objective
+change, 100 iterations) against the Rust SLP's (1e-5 trust radius / predicted reduction below
+1e-8 of the scaled merit, 100 iterations): both stop when a step changes the objective by
+about 1e-9 of a KED near 1. Prints the best of --runs whole runs, serially and on 2 worker
+processes (the starts shared out, as rayon shares them on the Rust side).
+benches/compare_powertrain.sh runs this right after the Rust bench and prints the ratios.
 
     pip install numpy scipy && python3 benches/powertrain_scipy.py
 """
-import json
 import math
 import os
-import sys
 import time
 import tomllib
 
@@ -155,31 +157,48 @@ def radical_inverse(k, b):
     return x
 
 
+def solve_start(args):
+    """SLSQP from one start: (key, objective, x)."""
+    path, u0 = args
+    pb = load(path)
+    n = len(pb["vars"])
+    r = minimize(lambda u: objective(pb, u), u0, method="SLSQP", bounds=[(0, 1)] * n,
+                 constraints=[{"type": "ineq", "fun": lambda u: -constraints(pb, u)}],
+                 options={"maxiter": 100, "ftol": 1e-9})
+    viol = max(0.0, constraints(pb, r.x).max())
+    return (viol > 1e-9, viol if viol > 1e-9 else r.fun), r.fun, list(r.x), viol
+
+
 def main():
-    pb = load(os.path.join(ROOT, "benches/powertrain_four_mounts.toml"))
+    """Best of --runs (3) whole 16-start runs, serially and with 2 worker processes."""
+    import argparse
+    from multiprocessing import Pool
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--processes", type=int, nargs="*", default=[1, 2])
+    a = ap.parse_args()
+    path = os.path.join(ROOT, "benches/powertrain_four_mounts.toml")
+    pb = load(path)
     n = len(pb["vars"])
     starts = [as_built(pb)] + [np.array([radical_inverse(k, PRIMES[i]) for i in range(n)]) for k in range(1, pb["starts"])]
-    t0 = time.perf_counter()
-    best = None
-    for u0 in starts:
-        r = minimize(lambda u: objective(pb, u), u0, method="SLSQP", bounds=[(0, 1)] * n,
-                     constraints=[{"type": "ineq", "fun": lambda u: -constraints(pb, u)}],
-                     options={"maxiter": 100, "ftol": 1e-9})
-        viol = max(0.0, constraints(pb, r.x).max())
-        key = (viol > 1e-9, viol if viol > 1e-9 else r.fun)
-        if best is None or key < best[0]:
-            best = (key, r)
-    seconds = time.perf_counter() - t0
-    r = best[1]
-    print(f"scipy SLSQP, {pb['starts']} starts, {n} variables: {seconds:.3f} s; least roll KED {-r.fun:.6f}, "
-          f"violation {max(0.0, constraints(pb, r.x).max()):.2e}")
-    est = os.path.join(os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target")), "criterion/powertrain/optimise_21_vars_16_starts/new/estimates.json")
-    if os.path.exists(est):
-        with open(est) as f:
-            rust = json.load(f)["mean"]["point_estimate"] * 1e-9
-        print(f"rust (criterion mean): {rust:.4f} s; ratio scipy/rust = {seconds / rust:.1f}x")
-    else:
-        print("run `cargo bench --bench powertrain` first for the ratio", file=sys.stderr)
+    for procs in a.processes:
+        wall, cpu = math.inf, math.inf
+        for _ in range(a.runs):
+            t0, c0 = time.perf_counter(), time.process_time()
+            if procs == 1:
+                results = [solve_start((path, u0)) for u0 in starts]
+                c = time.process_time() - c0
+            else:
+                with Pool(procs) as pool:
+                    results = pool.map(solve_start, [(path, u0) for u0 in starts])
+                # The workers' CPU time is not this process's: report the wall time only.
+                c = math.nan
+            wall = min(wall, time.perf_counter() - t0)
+            cpu = min(cpu, c) if not math.isnan(c) else cpu
+            best = min(results, key=lambda r: r[0])
+        print(f"scipy {procs} process(es): best of {a.runs} {wall:.4f} s wall"
+              + (f", {cpu:.3f} s CPU" if procs == 1 else "")
+              + f"; least roll KED {-best[1]:.6f}, violation {best[3]:.2e}")
 
 
 if __name__ == "__main__":

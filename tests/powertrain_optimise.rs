@@ -60,6 +60,7 @@ fn problem(s: &PowertrainStudy) -> LayoutProblem {
             ),
             0.25,
         )),
+        limits: Default::default(),
     }
 }
 

@@ -76,6 +76,8 @@ pub mod front;
 pub mod kkt;
 pub mod multistart;
 pub mod powertrain;
+pub mod powertrain_limits;
+pub mod powertrain_sensitivity;
 pub mod problem;
 pub mod sensitivity;
 pub mod smooth;

@@ -18,7 +18,11 @@
 //! `optimise::sqp`; used by `study::powertrain` and `commands::powertrain`.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+use super::kkt::{kkt, Kkt};
 use super::multistart::{multistart, StartKind};
+pub use super::powertrain_limits::{LayoutLimits, LimitInfo, Quantity};
+pub use super::powertrain_sensitivity::Sensitivities;
 use super::smooth::{Linearisation, SmoothProblem};
 use super::solver::Solver;
 use super::OptimiseError;
@@ -50,7 +54,7 @@ pub struct LayoutVariable {
 }
 
 impl LayoutVariable {
-    fn value(&self, u: f64) -> f64 {
+    pub(crate) fn value(&self, u: f64) -> f64 {
         match self.knob {
             Knob::Rate(_) => self.low * (self.high / self.low).powf(u),
             Knob::Position(_) => self.low + (self.high - self.low) * u,
@@ -112,6 +116,8 @@ pub struct LayoutProblem {
     pub ceiling_hz: Option<f64>,
     /// Weight at the c.g. (force vector) and the largest sag |δz| allowed.
     pub sag: Option<(Vector3<f64>, f64)>,
+    /// Separation, wheel-hop clearance and mount limits.
+    pub limits: LayoutLimits,
 }
 
 /// One evaluated layout.
@@ -129,6 +135,8 @@ pub struct LayoutDesign {
     pub ked: Vec<[f64; 6]>,
     /// Static deflection under the weight (zero without a sag constraint).
     pub deflection: DVector<f64>,
+    /// Static deflection under each of the limits' static loads (none without a mount limit).
+    pub statics: Vec<DVector<f64>>,
 }
 
 impl LayoutDesign {
@@ -154,7 +162,7 @@ fn hz(lambda: f64) -> f64 {
     lambda.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)
 }
 
-fn frame_matrix(frame: &Matrix3<f64>) -> DMatrix<f64> {
+pub(crate) fn frame_matrix(frame: &Matrix3<f64>) -> DMatrix<f64> {
     let e = DMatrix::from_column_slice(3, 3, frame.as_slice());
     let mut g = DMatrix::zeros(6, 6);
     g.view_mut((0, 0), (3, 3)).copy_from(&e);
@@ -178,60 +186,6 @@ impl LayoutProblem {
             v.write(&mut s, v.value(x));
         }
         s
-    }
-
-    /// ∂K/∂u_j for every variable.
-    fn stiffness_derivatives(&self, system: &SpatialSystem, u: &[f64]) -> Vec<DMatrix<f64>> {
-        self.variables
-            .iter()
-            .zip(u)
-            .map(|(v, &x)| {
-                let mut dk = DMatrix::zeros(6, 6);
-                for &(m, sign) in &v.mounts {
-                    let mount = &system.mounts[m];
-                    let t = system.mount_deflection_map(mount);
-                    let r = mount.orientation.0;
-                    let kg = |k: Matrix3<f64>| DMatrix::from_column_slice(3, 3, k.as_slice());
-                    match v.knob {
-                        Knob::Rate(a) => {
-                            let axis = r.column(a).into_owned();
-                            let de = kg(axis * axis.transpose());
-                            let dk_du = v.value(x) * (v.high / v.low).ln();
-                            dk += t.transpose() * de * &t * dk_du;
-                        }
-                        Knob::Position(c) => {
-                            let mut e = Vector3::zeros();
-                            e[c] = 1.0;
-                            // ∂T/∂r_c = [0, −[e_c]×].
-                            let mut dt = DMatrix::zeros(3, 6);
-                            let skew = Matrix3::new(0.0, -e.z, e.y, e.z, 0.0, -e.x, -e.y, e.x, 0.0);
-                            dt.view_mut((0, 3), (3, 3)).copy_from(&kg(-skew));
-                            let k = kg(mount.stiffness());
-                            let d = dt.transpose() * &k * &t + t.transpose() * &k * &dt;
-                            dk += d * (sign * (v.high - v.low));
-                        }
-                    }
-                }
-                dk
-            })
-            .collect()
-    }
-
-    fn constraint_values(&self, d: &LayoutDesign) -> Vec<Vec<f64>> {
-        let f = d.frequencies_hz();
-        let mut out = Vec::new();
-        for b in &self.bands {
-            let k = d.mode_of(b.direction);
-            out.push(vec![b.low_hz / f[k] - 1.0]);
-            out.push(vec![f[k] / b.high_hz - 1.0]);
-        }
-        if let Some(c) = self.ceiling_hz {
-            out.push(f.iter().map(|x| x / c - 1.0).collect());
-        }
-        if let Some((_, limit)) = self.sag {
-            out.push(vec![d.deflection[2].abs() / limit - 1.0]);
-        }
-        out
     }
 }
 
@@ -260,17 +214,33 @@ impl LayoutProblem {
                 e
             })
             .collect();
-        let deflection = match &self.sag {
-            Some((w, _)) => {
-                let f = DVector::from_vec(vec![w.x, w.y, w.z, 0.0, 0.0, 0.0]);
+        let mount_limits =
+            self.limits.mount_load.is_some() || self.limits.mount_deflection.is_some();
+        let chol = if self.sag.is_some() || mount_limits {
+            Some(
                 model
                     .stiffness
                     .clone()
                     .cholesky()
-                    .ok_or_else(|| fail("a mount set leaves a rigid-body mode free"))?
-                    .solve(&f)
+                    .ok_or_else(|| fail("a mount set leaves a rigid-body mode free"))?,
+            )
+        } else {
+            None
+        };
+        let deflection = match (&self.sag, &chol) {
+            (Some((w, _)), Some(c)) => {
+                c.solve(&DVector::from_vec(vec![w.x, w.y, w.z, 0.0, 0.0, 0.0]))
             }
-            None => DVector::zeros(6),
+            _ => DVector::zeros(6),
+        };
+        let statics = match (mount_limits, &chol) {
+            (true, Some(c)) => self
+                .limits
+                .static_loads
+                .iter()
+                .map(|(_, l)| c.solve(&DVector::from_column_slice(l)))
+                .collect(),
+            _ => Vec::new(),
         };
         Ok(LayoutDesign {
             u: u.to_vec(),
@@ -279,6 +249,7 @@ impl LayoutProblem {
             shapes: eig.vectors,
             ked,
             deflection,
+            statics,
         })
     }
 }
@@ -306,119 +277,34 @@ impl SmoothProblem for LayoutProblem {
     }
 
     fn constraints(&self, d: &LayoutDesign) -> Vec<f64> {
-        self.constraint_values(d)
+        self.limit_points(d, None)
             .iter()
-            .map(|c| c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            .map(|c| c.iter().map(|p| p.g).fold(f64::NEG_INFINITY, f64::max))
             .collect()
     }
 
     fn linearise(&self, d: &LayoutDesign) -> Result<Linearisation, OptimiseError> {
-        let dks = self.stiffness_derivatives(&d.system, &d.u);
-        let sens = Sensitivities::new(self, d, &dks);
-        let mut objective = Vec::new();
-        for &t in &self.targets {
-            let k = d.mode_of(t);
-            objective.push((
-                -d.ked[k][t.index()],
-                sens.ked[k][t.index()].iter().map(|g| -g).collect(),
-            ));
-        }
-        let values = self.constraint_values(d);
-        let f = d.frequencies_hz();
-        let mut constraints = Vec::new();
-        let mut c = 0;
-        for b in &self.bands {
-            let k = d.mode_of(b.direction);
-            let lo: Vec<f64> = sens.frequency[k]
-                .iter()
-                .map(|df| -b.low_hz / (f[k] * f[k]) * df)
-                .collect();
-            let hi: Vec<f64> = sens.frequency[k].iter().map(|df| df / b.high_hz).collect();
-            constraints.push(vec![(values[c][0], lo)]);
-            constraints.push(vec![(values[c + 1][0], hi)]);
-            c += 2;
-        }
-        if let Some(ceiling) = self.ceiling_hz {
-            let points = (0..6)
-                .map(|k| {
-                    (
-                        values[c][k],
-                        sens.frequency[k].iter().map(|df| df / ceiling).collect(),
-                    )
-                })
-                .collect();
-            constraints.push(points);
-            c += 1;
-        }
-        if let Some((_, limit)) = self.sag {
-            let sign = d.deflection[2].signum();
-            constraints.push(vec![(
-                values[c][0],
-                sens.sag.iter().map(|s| sign * s / limit).collect(),
-            )]);
-        }
+        let sens = Sensitivities::new(self, d);
+        let objective = self
+            .targets
+            .iter()
+            .map(|&t| {
+                let k = d.mode_of(t);
+                (
+                    -d.ked[k][t.index()],
+                    sens.ked[k][t.index()].iter().map(|g| -g).collect(),
+                )
+            })
+            .collect();
+        let constraints = self
+            .limit_points(d, Some(&sens))
+            .into_iter()
+            .map(|c| c.into_iter().map(|p| (p.g, p.grad)).collect())
+            .collect();
         Ok(Linearisation {
             objective,
             constraints,
         })
-    }
-}
-
-/// Analytic derivatives of frequencies, KED and sag with respect to the unit-cube variables.
-pub struct Sensitivities {
-    /// df_k/du_j, Hz.
-    pub frequency: Vec<Vec<f64>>,
-    /// dKED_k,i/du_j, per mode k, direction i, variable j.
-    pub ked: Vec<[Vec<f64>; 6]>,
-    /// dδ_z/du_j of the static deflection.
-    pub sag: Vec<f64>,
-}
-
-impl Sensitivities {
-    /// From the ∂K/∂u_j of `dks` (M does not depend on the layout).
-    pub fn new(problem: &LayoutProblem, d: &LayoutDesign, dks: &[DMatrix<f64>]) -> Sensitivities {
-        let n = dks.len();
-        let phi = &d.shapes;
-        let lam = &d.eigenvalues;
-        let model = d.system.assemble();
-        let g = frame_matrix(&problem.frame);
-        let mass_f = g.transpose() * &model.mass * &g;
-        let mut frequency = vec![vec![0.0; n]; 6];
-        let mut ked: Vec<[Vec<f64>; 6]> = (0..6)
-            .map(|_| std::array::from_fn(|_| vec![0.0; n]))
-            .collect();
-        let chol = model.stiffness.clone().cholesky();
-        let mut sag = vec![0.0; n];
-        for (j, dk) in dks.iter().enumerate() {
-            // Modal coordinates of ∂K: P = Φᵀ ∂K Φ.
-            let p = phi.transpose() * dk * phi;
-            for k in 0..6 {
-                frequency[k][j] =
-                    p[(k, k)] / (4.0 * std::f64::consts::PI * lam[k].max(f64::MIN_POSITIVE).sqrt());
-                let mut dphi = DVector::zeros(6);
-                let scale = lam.iter().fold(f64::MIN_POSITIVE, |a, l| a.max(l.abs()));
-                for i in 0..6 {
-                    // A repeated eigenvalue has no unique shape derivative; its pair is skipped.
-                    if i != k && (lam[k] - lam[i]).abs() > 1e-12 * scale {
-                        dphi += phi.column(i) * (p[(i, k)] / (lam[k] - lam[i]));
-                    }
-                }
-                let psi = g.transpose() * phi.column(k);
-                let dpsi = g.transpose() * dphi;
-                let (m_psi, m_dpsi) = (&mass_f * &psi, &mass_f * &dpsi);
-                for i in 0..6 {
-                    ked[k][i][j] = dpsi[i] * m_psi[i] + psi[i] * m_dpsi[i];
-                }
-            }
-            if let Some(c) = &chol {
-                sag[j] = -c.solve(&(dk * &d.deflection))[2];
-            }
-        }
-        Sensitivities {
-            frequency,
-            ked,
-            sag,
-        }
     }
 }
 
@@ -436,6 +322,9 @@ pub struct LayoutOutcome {
     pub in_best_basin: usize,
     /// Why the best start's solver stopped.
     pub termination: String,
+    /// Multipliers, bound states and KKT residual at the best design (clarabel's duals of
+    /// the SLP's subproblem there, [`kkt`]); `None` when clarabel returned no solution.
+    pub kkt: Option<Kkt>,
 }
 
 /// Radical inverse of `k` in base `b` (Halton).
@@ -525,7 +414,9 @@ pub fn optimise_layout<S: Solver<LayoutProblem> + Sync>(
     if !improved {
         best = as_built.clone();
     }
+    let kkt = kkt(problem, &best)?;
     Ok(LayoutOutcome {
+        kkt,
         as_built,
         best,
         starts,

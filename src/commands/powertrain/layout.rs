@@ -1,8 +1,10 @@
-//! The layout optimisation's tables: optimum.csv, layout_starts.csv and the report's
-//! before/after section.
+//! The layout optimisation's tables: optimum.csv (with bound multipliers),
+//! layout_constraints.csv (value, limit, margin, multiplier), layout_starts.csv, the stdout
+//! block and the report's before/after and optimality sections.
 
 use crate::model::spatial::Direction;
-use crate::optimise::powertrain::{Knob, LayoutDesign, LayoutOutcome, LayoutProblem};
+use crate::optimise::kkt::Bound;
+use crate::optimise::powertrain::{Knob, LayoutDesign, LayoutOutcome, LayoutProblem, Quantity};
 use crate::optimise::SmoothProblem;
 use crate::report::markdown::Markdown;
 use crate::report::table::{num, sig, Table};
@@ -31,20 +33,113 @@ fn bound_flag(u: f64) -> &'static str {
     }
 }
 
-/// Names of the problem's constraints, in its order.
-fn constraint_names(p: &LayoutProblem) -> Vec<String> {
-    let mut out = Vec::new();
-    for b in &p.bands {
-        out.push(format!("{} mode ≥ {} Hz", b.direction.name(), b.low_hz));
-        out.push(format!("{} mode ≤ {} Hz", b.direction.name(), b.high_hz));
+/// The unit of a constraint's quantity.
+fn quantity_unit(study: &PowertrainStudy, q: Quantity) -> String {
+    match q {
+        Quantity::Frequency => "Hz".into(),
+        Quantity::Ratio => "1".into(),
+        Quantity::Length => study.units.length().into(),
+        Quantity::Force => study.units.force().into(),
     }
-    if let Some(c) = p.ceiling_hz {
-        out.push(format!("every mode ≤ {} Hz (Engles)", sig(c, 4)));
+}
+
+/// One constraint at the optimum with its multiplier.
+struct ConstraintRow {
+    name: String,
+    value: f64,
+    limit: f64,
+    /// Distance to the limit on the feasible side, in the quantity's unit (< 0: violated).
+    margin: f64,
+    unit: String,
+    g: f64,
+    /// Least-KED share gained per unit of the limit relaxed (from clarabel's duals).
+    multiplier: Option<f64>,
+}
+
+fn constraint_rows(
+    study: &PowertrainStudy,
+    p: &LayoutProblem,
+    o: &LayoutOutcome,
+) -> Vec<ConstraintRow> {
+    let (values, g) = (p.limit_values(&o.best), p.constraints(&o.best));
+    p.limit_info()
+        .into_iter()
+        .enumerate()
+        .map(|(i, c)| ConstraintRow {
+            margin: if c.upper {
+                c.limit - values[i]
+            } else {
+                values[i] - c.limit
+            },
+            unit: quantity_unit(study, c.quantity),
+            multiplier: o
+                .kkt
+                .as_ref()
+                .map(|k| k.constraint_multipliers[i] / c.limit.abs().max(f64::MIN_POSITIVE)),
+            name: c.name,
+            value: values[i],
+            limit: c.limit,
+            g: g[i],
+        })
+        .collect()
+}
+
+/// Variable `i`'s bound multiplier per unit of the variable (least-KED share per unit), when it
+/// sits on a bound: the unit-cube multiplier times du/dx.
+fn bound_multiplier(p: &LayoutProblem, o: &LayoutOutcome, i: usize) -> Option<f64> {
+    let k = o.kkt.as_ref()?;
+    if k.bounds[i] == Bound::Free {
+        return None;
     }
-    if let Some((_, s)) = p.sag {
-        out.push(format!("static sag ≤ {s}"));
+    let v = &p.variables[i];
+    let x = v.read(&o.best.system);
+    let du_dx = match v.knob {
+        Knob::Rate(_) => 1.0 / (x * (v.high / v.low).ln()),
+        Knob::Position(_) => 1.0 / (v.high - v.low),
+    };
+    Some(k.bound_multipliers[i] * du_dx)
+}
+
+/// KKT residual, termination and the starts' basin count, in one sentence.
+fn optimality_line(o: &LayoutOutcome) -> String {
+    let kkt = o
+        .kkt
+        .as_ref()
+        .map_or("KKT residual n/a (no multiplier LP solution)".into(), |k| {
+            format!(
+                "KKT residual {} (least-KED share per unit-cube length)",
+                sig(k.residual, 3)
+            )
+        });
+    format!(
+        "{kkt}; best start: {}; {} of {} starts reached the best basin",
+        o.termination,
+        o.in_best_basin,
+        o.starts.len()
+    )
+}
+
+/// The layout block of stdout: constraints with value, margin and multiplier, then the KKT
+/// residual and termination.
+pub(super) fn console(study: &PowertrainStudy, p: &LayoutProblem, o: &LayoutOutcome) -> String {
+    let mut c = Table::new(&["constraint", "value", "margin", "unit", "multiplier", "per"]);
+    for r in constraint_rows(study, p, o) {
+        c.push(vec![
+            r.name,
+            sig(r.value, 4),
+            sig(r.margin, 3),
+            r.unit.clone(),
+            r.multiplier.map_or("n/a".into(), |m| sig(m, 3)),
+            format!("share per {}", r.unit),
+        ]);
     }
-    out
+    format!(
+        "layout optimum: least target KED {} (as built {})\n{}{}\n",
+        sig(least_ked(p, &o.best), 6),
+        sig(least_ked(p, &o.as_built), 6),
+        c.to_text(),
+        optimality_line(o)
+    )
 }
 
 fn least_ked(p: &LayoutProblem, d: &LayoutDesign) -> f64 {
@@ -59,9 +154,18 @@ pub(super) fn files(
     out: &mut Artifacts,
 ) {
     let mut t = Table::new(&[
-        "name", "value", "unit", "as_built", "low", "high", "on_bound",
+        "name",
+        "value",
+        "unit",
+        "as_built",
+        "low",
+        "high",
+        "on_bound",
+        "multiplier",
+        "multiplier_unit",
     ]);
-    for (v, &u) in p.variables.iter().zip(&o.best.u) {
+    for (i, (v, &u)) in p.variables.iter().zip(&o.best.u).enumerate() {
+        let m = bound_multiplier(p, o, i);
         t.push(vec![
             v.name.clone(),
             num(v.read(&o.best.system)),
@@ -70,18 +174,46 @@ pub(super) fn files(
             num(v.low),
             num(v.high),
             bound_flag(u).into(),
+            m.map_or(String::new(), num),
+            m.map_or(String::new(), |_| {
+                format!("share per {}", unit(study, v.knob))
+            }),
         ]);
     }
-    t.push(vec![
+    let mut last = vec![
         "least_target_ked".into(),
         num(least_ked(p, &o.best)),
         "share".into(),
         num(least_ked(p, &o.as_built)),
-        String::new(),
-        String::new(),
-        String::new(),
-    ]);
+    ];
+    last.resize(9, String::new());
+    t.push(last);
     out.file("optimum.csv", t.to_csv());
+    let mut c = Table::new(&[
+        "constraint",
+        "value",
+        "limit",
+        "margin",
+        "unit",
+        "normalised",
+        "binds",
+        "multiplier",
+        "multiplier_unit",
+    ]);
+    for r in constraint_rows(study, p, o) {
+        c.push(vec![
+            r.name,
+            num(r.value),
+            num(r.limit),
+            num(r.margin),
+            r.unit.clone(),
+            num(r.g),
+            (r.g.abs() < BINDING).to_string(),
+            r.multiplier.map_or(String::new(), num),
+            format!("share per {}", r.unit),
+        ]);
+    }
+    out.file("layout_constraints.csv", c.to_csv());
     let mut s = Table::new(&[
         "start",
         "least_target_ked",
@@ -117,7 +249,7 @@ pub(super) fn section(
         .filter(|s| s.2.starts_with("converged"))
         .count();
     md.para(&format!(
-        "Maximise the least KED of the {} mode(s) in the {} frame; {} SLP starts (the as-built layout first, then Halton points), {} converged; analytic eigenvalue and KED sensitivities. The best design is {}. Multipliers are not reported yet (the SLP's duals are not exposed on the generic problem).",
+        "Maximise the least KED of the {} mode(s) in the {} frame; {} SLP starts (the as-built layout first, then Halton points), {} converged; analytic eigenvalue and KED sensitivities. The best design is {}.",
         targets.join(", "),
         if p.frame == nalgebra::Matrix3::identity() { "c.g." } else { "torque-roll-axis" },
         o.starts.len(), converged,
@@ -175,20 +307,56 @@ pub(super) fn section(
         ]);
     }
     md.table(&m);
-    let mut c = Table::new(&["constraint", "as built (g)", "optimum (g)", "binds"]);
-    let (ga, gb) = (p.constraints(&o.as_built), p.constraints(&o.best));
-    for (i, name) in constraint_names(p).iter().enumerate() {
+    let mut c = Table::new(&[
+        "constraint",
+        "as built (g)",
+        "optimum (g)",
+        "value",
+        "margin",
+        "binds",
+        "multiplier",
+    ]);
+    let ga = p.constraints(&o.as_built);
+    for (i, r) in constraint_rows(study, p, o).into_iter().enumerate() {
         c.push(vec![
-            name.clone(),
+            r.name,
             sig(ga[i], 3),
-            sig(gb[i], 3),
-            if gb[i].abs() < BINDING {
+            sig(r.g, 3),
+            format!("{} {}", sig(r.value, 4), r.unit),
+            sig(r.margin, 3),
+            if r.g.abs() < BINDING {
                 "yes".into()
             } else {
                 String::new()
             },
+            r.multiplier.map_or("n/a".into(), |m| {
+                format!("{} share per {}", sig(m, 3), r.unit)
+            }),
         ]);
     }
-    md.para("g = value/limit − 1: negative is met, 0 binds, positive is violated.");
+    md.para("g = value/limit − 1 for an upper limit, 1 − value/limit for a lower one (a band's lower edge: f_low/f − 1): negative is met, 0 binds, positive is violated. The margin is the distance to the limit on the feasible side.");
     md.table(&c);
+    md.heading("Optimality");
+    md.para(&format!(
+        "Multipliers from clarabel's duals of the SLP's linear subproblem solved once more at the optimum with a trust radius of 10⁻³ (optimise::kkt, as for `optimise mounts`): each is the least target KED (as a share, 1 = 100 %) gained per unit of its limit relaxed; a bound's multiplier is per unit of its variable. {}.",
+        optimality_line(o)
+    ));
+    let mut b = Table::new(&["variable on a bound", "bound", "multiplier", "per"]);
+    let mut any = false;
+    for (i, v) in p.variables.iter().enumerate() {
+        if let Some(m) = bound_multiplier(p, o, i) {
+            any = true;
+            b.push(vec![
+                v.name.clone(),
+                bound_flag(o.best.u[i]).into(),
+                sig(m, 3),
+                format!("share per {}", unit(study, v.knob)),
+            ]);
+        }
+    }
+    if !any {
+        md.para("No variable sits on a bound.");
+    } else {
+        md.table(&b);
+    }
 }

@@ -27,5 +27,10 @@ pub fn powertrain(study: &PowertrainStudy) -> Result<Artifacts, JobError> {
     }
     plots::figures(study, &result, &mut artifacts)?;
     artifacts.console = render::console(study, &result);
+    if let (Some(l), Some(o)) = (&study.layout, &result.layout) {
+        artifacts
+            .console
+            .push_str(&layout::console(study, &l.problem, o));
+    }
     Ok(artifacts)
 }

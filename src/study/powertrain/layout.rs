@@ -10,7 +10,7 @@ use super::schema::{AxisSpec, CoordinateSpec, FrameSpec, LayoutSpec, LayoutVaria
 use super::Placement;
 use crate::analysis::powertrain::torque_roll_axis;
 use crate::model::spatial::SpatialSystem;
-use crate::optimise::powertrain::{Knob, LayoutProblem, LayoutVariable, ModeBand};
+use crate::optimise::powertrain::{Knob, LayoutLimits, LayoutProblem, LayoutVariable, ModeBand};
 use crate::study::{Locator, StudyError};
 
 type Result<T> = std::result::Result<T, StudyError>;
@@ -36,6 +36,8 @@ pub(super) struct Context<'a> {
     pub placement: &'a Placement,
     pub idle_firing_hz: f64,
     pub weight: Vector3<f64>,
+    /// The drive-torque reaction as a moment vector, when the study has `[drive]`.
+    pub drive_torque: Option<Vector3<f64>>,
 }
 
 impl Context<'_> {
@@ -125,8 +127,66 @@ impl Context<'_> {
                 bands,
                 ceiling_hz,
                 sag,
+                limits: self.limits(l)?,
             },
             starts: n as usize,
+        })
+    }
+
+    /// Separation, wheel-hop clearance and mount limits, each checked where it is written.
+    fn limits(&self, l: &LayoutSpec) -> Result<LayoutLimits> {
+        let positive = |v: &Option<Spanned<f64>>, key: &str, what: &str| {
+            v.as_ref()
+                .map(|v| self.loc.positive(v, &format!("layout.{key}"), what))
+                .transpose()
+        };
+        let separation_ratio = positive(&l.min_mode_ratio, "min_mode_ratio", "ratio")?;
+        if let (Some(r), Some(v)) = (separation_ratio, &l.min_mode_ratio) {
+            if r <= 1.0 {
+                return self.err(
+                    v.span(),
+                    "layout.min_mode_ratio",
+                    format!("expected a ratio above 1 (f_k+1 / f_k), found {r}"),
+                );
+            }
+        }
+        let wheel_hop = match &l.wheel_hop_clearance_hz {
+            Some(v) => {
+                let c = self
+                    .loc
+                    .positive(v, "layout.wheel_hop_clearance_hz", "frequency in Hz")?;
+                match &self.placement.wheel_hop {
+                    Some((hop, _)) => Some((*hop, c)),
+                    None => {
+                        return self.err(
+                            v.span(),
+                            "layout.wheel_hop_clearance_hz",
+                            "a clearance from wheel hop needs `wheel_hop_hz` in [placement]",
+                        )
+                    }
+                }
+            }
+            None => None,
+        };
+        let w = self.weight;
+        let mut static_loads = vec![("weight".to_string(), [w.x, w.y, w.z, 0.0, 0.0, 0.0])];
+        if let Some(t) = self.drive_torque {
+            static_loads.push((
+                "weight_and_drive_torque".to_string(),
+                [w.x, w.y, w.z, t.x, t.y, t.z],
+            ));
+        }
+        Ok(LayoutLimits {
+            separation_hz: positive(
+                &l.min_mode_separation_hz,
+                "min_mode_separation_hz",
+                "frequency in Hz",
+            )?,
+            separation_ratio,
+            wheel_hop,
+            mount_load: positive(&l.max_mount_load, "max_mount_load", "force")?,
+            mount_deflection: positive(&l.max_mount_deflection, "max_mount_deflection", "length")?,
+            static_loads,
         })
     }
 

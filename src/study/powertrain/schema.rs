@@ -219,5 +219,15 @@ pub struct LayoutSpec {
     /// Keep every mode below idle_factor × idle (Engles).
     #[serde(default)]
     pub idle_rule: bool,
+    /// Neighbouring modes at least this far apart, Hz.
+    pub min_mode_separation_hz: Option<Spanned<f64>>,
+    /// Neighbouring modes at least this ratio apart (> 1).
+    pub min_mode_ratio: Option<Spanned<f64>>,
+    /// Every mode at least this far from `[placement] wheel_hop_hz`, Hz.
+    pub wheel_hop_clearance_hz: Option<Spanned<f64>>,
+    /// Largest static force at any mount (weight; weight and drive torque).
+    pub max_mount_load: Option<Spanned<f64>>,
+    /// Largest static deflection of any mount (weight; weight and drive torque).
+    pub max_mount_deflection: Option<Spanned<f64>>,
     pub variables: Vec<LayoutVariableSpec>,
 }

@@ -153,6 +153,7 @@ impl Check<'_> {
                         0.0,
                         -system.bodies[0].mass * units.standard_gravity(),
                     ),
+                    drive_torque: drive.as_ref().map(|d| crankshaft_axis * d.reaction()),
                 }
                 .layout(l)?,
             ),
