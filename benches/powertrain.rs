@@ -64,6 +64,45 @@ fn benches(c: &mut Criterion) {
             -f
         );
     }
+    if std::env::var("SHAKE_TRACE").is_ok() {
+        let st = shake::optimise::powertrain::starts(p, layout.starts);
+        for k in [8usize, 10, 12] {
+            let d0 = p.evaluate_unit(&st[k]).unwrap();
+            let o = shake::optimise::Solver::minimise(
+                &LAYOUT_SLP,
+                p,
+                &d0,
+                &mut shake::optimise::NoProgress,
+            )
+            .unwrap();
+            for h in &o.history {
+                println!(
+                    "trace start {k}: it {} f {:.9} viol {:.2e} delta {:.2e}",
+                    h.0, h.1, h.2, h.3
+                );
+            }
+        }
+    }
+    // CPU time per call of the pieces of one SLP iteration (load-independent, unlike wall).
+    let d = p.evaluate_unit(&u0).unwrap();
+    let reps = 400;
+    let per = |f: &dyn Fn()| {
+        let c = cpu_seconds();
+        for _ in 0..reps {
+            f();
+        }
+        (cpu_seconds() - c) / reps as f64 * 1e6
+    };
+    let ev = per(&|| {
+        black_box(p.evaluate_unit(black_box(&u0)).unwrap());
+    });
+    let lin = per(&|| {
+        black_box(p.linearise(black_box(&d)).unwrap());
+    });
+    let kk = per(&|| {
+        black_box(kkt(p, black_box(&d)).unwrap());
+    });
+    println!("CPU per call: evaluate {ev:.1} µs, linearise {lin:.1} µs, linearise + multiplier LP {kk:.1} µs");
     // Best of five whole runs on one thread and on two (wall and this process's CPU time),
     // for benches/compare_powertrain.sh to set beside scipy's best of its runs.
     for threads in [1, 2] {

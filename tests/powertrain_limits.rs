@@ -15,9 +15,15 @@ use shake::study::powertrain::PowertrainStudy;
 
 const STUDY: &str = include_str!("../studies/hillman_minx_1968_powertrain.toml");
 
+/// The shipped study without its separation, wheel-hop and mount-load limits, plus `keys`.
 fn with_keys(keys: &str) -> String {
-    replaced_once(
+    let base = replaced_once(
         STUDY,
+        "min_mode_separation_hz = 0.5\nwheel_hop_clearance_hz = 1.0\nmax_mount_load = 500\n",
+        "",
+    );
+    replaced_once(
+        &base,
         "idle_rule = true\n",
         &format!("idle_rule = true\n{keys}\n"),
     )

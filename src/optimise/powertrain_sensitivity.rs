@@ -2,7 +2,7 @@
 //!
 //! Each variable u_j moves the rates or positions of its linked mounts; for each such mount m
 //! it changes the global stiffness k_m = R diag(k) Rᵀ (a rate: ∂k = a aᵀ · k ln(high/low), a
-//! the principal axis) or the deflection map T_m = [I, −[r]×] (a position coordinate c:
+//! the principal axis, k the mount's rate) or the deflection map T_m = [I, −[r]×] (a position coordinate c:
 //! ∂T = [0, −[e_c]×] · sign · (high − low)), and so ∂K = Σ ∂Tᵀ k T + Tᵀ k ∂T + Tᵀ ∂k T.
 //!
 //! For mass-normalised φ and constant M: dλ_i = φ_iᵀ ∂K φ_i and dφ_i = Σ_{k≠i} φ_k
@@ -24,14 +24,12 @@ pub(crate) type MountDerivative = (usize, Matrix3<f64>, DMatrix<f64>);
 pub(crate) fn mount_derivatives(
     problem: &LayoutProblem,
     system: &SpatialSystem,
-    u: &[f64],
 ) -> Vec<Vec<MountDerivative>> {
     let n = system.size();
     problem
         .variables
         .iter()
-        .zip(u)
-        .map(|(v, &x)| {
+        .map(|v| {
             v.mounts
                 .iter()
                 .map(|&(m, sign)| {
@@ -39,7 +37,9 @@ pub(crate) fn mount_derivatives(
                     match v.knob {
                         Knob::Rate(a) => {
                             let axis = mount.orientation.0.column(a).into_owned();
-                            let scale = v.value(x) * (v.high / v.low).ln();
+                            // The mount's own rate: the variable's value unless a caller
+                            // scaled it (a robust scenario's scatter factor on top).
+                            let scale = mount.rates[a] * (v.high / v.low).ln();
                             (m, axis * axis.transpose() * scale, DMatrix::zeros(3, n))
                         }
                         Knob::Position(c) => {
@@ -112,7 +112,7 @@ pub struct Sensitivities {
 impl Sensitivities {
     /// At design `d` of `problem` (M does not depend on the layout).
     pub fn new(problem: &LayoutProblem, d: &LayoutDesign) -> Sensitivities {
-        let mounts = mount_derivatives(problem, &d.system, &d.u);
+        let mounts = mount_derivatives(problem, &d.system);
         let dks = stiffness_derivatives(&d.system, &mounts);
         let n = dks.len();
         let phi = &d.shapes;
