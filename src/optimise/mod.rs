@@ -79,6 +79,7 @@ pub mod powertrain;
 pub mod powertrain_limits;
 pub mod powertrain_sensitivity;
 pub mod problem;
+pub mod robust;
 pub mod sensitivity;
 pub mod smooth;
 pub mod solver;
