@@ -19,7 +19,7 @@ const STUDY: &str = include_str!("../studies/hillman_minx_1968_powertrain.toml")
 fn with_keys(keys: &str) -> String {
     let base = replaced_once(
         STUDY,
-        "min_mode_separation_hz = 0.5\nwheel_hop_clearance_hz = 1.0\nmax_mount_load = 500\n",
+        "wheel_hop_clearance_hz = 1.0\nmax_mount_load = 500\n",
         "",
     );
     replaced_once(

@@ -77,6 +77,7 @@ pub mod kkt;
 pub mod multistart;
 pub mod powertrain;
 pub mod powertrain_limits;
+pub mod powertrain_robust;
 pub mod powertrain_sensitivity;
 pub mod problem;
 pub mod robust;

@@ -8,6 +8,7 @@
 mod layout;
 mod plots;
 mod render;
+mod robust;
 mod run;
 
 pub use run::{run, PlacementRow, PowertrainRun, LAYOUT_SLP};
@@ -31,6 +32,9 @@ pub fn powertrain(study: &PowertrainStudy) -> Result<Artifacts, JobError> {
         artifacts
             .console
             .push_str(&layout::console(study, &l.problem, o));
+    }
+    if let Some(r) = &result.robust {
+        artifacts.console.push_str(&robust::console(r));
     }
     Ok(artifacts)
 }

@@ -322,6 +322,9 @@ fn report(
     match (&study.layout, &run.layout) {
         (Some(l), Some(o)) => {
             super::layout::section(study, &l.problem, o, &mut md);
+            if let (Some(r), Some(ro)) = (&study.robust, &run.robust) {
+                super::robust::section(study, &l.problem, r, ro, &mut md);
+            }
             if let Some((before, after)) = run.layout_axis_angles {
                 md.para(&format!("The elastic axis nearest the TRA: {before:.2}° from it as built, {after:.2}° at the optimum."));
             }

@@ -10,6 +10,7 @@ use crate::analysis::powertrain::{
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialModel, SpatialSystem};
 use crate::optimise::powertrain::{optimise_layout, LayoutOutcome};
+use crate::optimise::powertrain_robust::{optimise_robust_layout, RobustLayoutOutcome};
 use crate::optimise::sqp::QuasiNewtonSlp;
 use crate::study::powertrain::{Band, PowertrainStudy};
 
@@ -81,6 +82,8 @@ pub struct PowertrainRun {
     pub layout: Option<LayoutOutcome>,
     /// Angle (deg) between the TRA and the nearest elastic axis, as built and at the optimum.
     pub layout_axis_angles: Option<(f64, f64)>,
+    /// The robust layout, when the study has `[robust]`.
+    pub robust: Option<RobustLayoutOutcome>,
 }
 
 /// Angle between the TRA and the elastic axis nearest it.
@@ -162,6 +165,22 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         ),
         None => None,
     };
+    let robust = match (&study.layout, &study.robust, &layout) {
+        (Some(l), Some(r), Some(o)) => Some(
+            optimise_robust_layout(
+                &l.problem,
+                r.mounts.clone(),
+                r.parameters.clone(),
+                r.formulation.clone(),
+                l.starts,
+                &LAYOUT_SLP,
+                &o.best.u,
+                r.check_seed,
+            )
+            .map_err(|e| failed(&e.to_string()))?,
+        ),
+        _ => None,
+    };
     let layout_axis_angles = layout.as_ref().and_then(|o| {
         Some((
             nearest_axis_angle(&o.as_built.system, &tra)?,
@@ -169,6 +188,7 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         ))
     });
     Ok(PowertrainRun {
+        robust,
         layout,
         layout_axis_angles,
         model,

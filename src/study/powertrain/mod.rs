@@ -30,10 +30,12 @@
 
 mod layout;
 mod placement;
+mod robust;
 mod schema;
 mod validate;
 
 pub use layout::Layout;
+pub use robust::PowertrainRobust;
 
 use std::path::{Path, PathBuf};
 
@@ -122,6 +124,8 @@ pub struct PowertrainStudy {
     pub placement: Placement,
     /// The mount-layout optimisation (`[layout]`), if any.
     pub layout: Option<Layout>,
+    /// The layout made robust over mount-rate scatter (`[robust]`), if any.
+    pub robust: Option<PowertrainRobust>,
 }
 
 impl PowertrainStudy {

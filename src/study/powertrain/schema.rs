@@ -24,6 +24,7 @@ pub struct PowertrainFile {
     #[serde(default)]
     pub bands: Vec<BandSpec>,
     pub layout: Option<Spanned<LayoutSpec>>,
+    pub robust: Option<Spanned<super::robust::PowertrainRobustSpec>>,
 }
 
 /// A direction name as written.

@@ -159,7 +159,17 @@ impl Check<'_> {
             ),
             None => None,
         };
+        let robust = match &file.robust {
+            Some(r) => Some(super::robust::robust(
+                self.loc,
+                r,
+                &system,
+                layout.is_some(),
+            )?),
+            None => None,
+        };
         Ok(PowertrainStudy {
+            robust,
             path: self.loc.path.to_path_buf(),
             name: file.study.name.clone(),
             description: file.study.description.clone(),
