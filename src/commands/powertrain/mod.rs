@@ -8,6 +8,7 @@
 mod layout;
 mod plots;
 mod render;
+mod robust;
 mod run;
 
 pub use run::{run, PlacementRow, PowertrainRun, LAYOUT_SLP};
@@ -27,5 +28,13 @@ pub fn powertrain(study: &PowertrainStudy) -> Result<Artifacts, JobError> {
     }
     plots::figures(study, &result, &mut artifacts)?;
     artifacts.console = render::console(study, &result);
+    if let (Some(l), Some(o)) = (&study.layout, &result.layout) {
+        artifacts
+            .console
+            .push_str(&layout::console(study, &l.problem, o));
+    }
+    if let Some(r) = &result.robust {
+        artifacts.console.push_str(&robust::console(r));
+    }
     Ok(artifacts)
 }

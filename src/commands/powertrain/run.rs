@@ -10,7 +10,8 @@ use crate::analysis::powertrain::{
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialModel, SpatialSystem};
 use crate::optimise::powertrain::{optimise_layout, LayoutOutcome};
-use crate::optimise::sqp::Slp;
+use crate::optimise::powertrain_robust::{optimise_robust_layout, RobustLayoutOutcome};
+use crate::optimise::sqp::QuasiNewtonSlp;
 use crate::study::powertrain::{Band, PowertrainStudy};
 
 use super::JobError;
@@ -81,6 +82,8 @@ pub struct PowertrainRun {
     pub layout: Option<LayoutOutcome>,
     /// Angle (deg) between the TRA and the nearest elastic axis, as built and at the optimum.
     pub layout_axis_angles: Option<(f64, f64)>,
+    /// The robust layout, when the study has `[robust]`.
+    pub robust: Option<RobustLayoutOutcome>,
 }
 
 /// Angle between the TRA and the elastic axis nearest it.
@@ -94,9 +97,10 @@ fn nearest_axis_angle(system: &SpatialSystem, tra: &TorqueRollAxis) -> Option<f6
     )
 }
 
-/// The SLP of the layout optimisation: the least KED is flat near 100 %, where smaller steps
-/// buy nothing an engineer can use, so 10⁻⁵ of the unit cube and 100 iterations per start.
-pub const LAYOUT_SLP: Slp = Slp {
+/// The solver of the layout optimisation: the SLP with a quasi-Newton curvature term, since
+/// the least KED has its optimum inside the box (a smooth maximum near 100 %) where the pure
+/// LP's steps only reach it slowly; 10⁻⁵ of the unit cube, 100 iterations per start.
+pub const LAYOUT_SLP: QuasiNewtonSlp = QuasiNewtonSlp {
     tolerance: 1e-5,
     max_iterations: 100,
 };
@@ -161,6 +165,22 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         ),
         None => None,
     };
+    let robust = match (&study.layout, &study.robust, &layout) {
+        (Some(l), Some(r), Some(o)) => Some(
+            optimise_robust_layout(
+                &l.problem,
+                r.mounts.clone(),
+                r.parameters.clone(),
+                r.formulation.clone(),
+                l.starts,
+                &LAYOUT_SLP,
+                &o.best.u,
+                r.check_seed,
+            )
+            .map_err(|e| failed(&e.to_string()))?,
+        ),
+        _ => None,
+    };
     let layout_axis_angles = layout.as_ref().and_then(|o| {
         Some((
             nearest_axis_angle(&o.as_built.system, &tra)?,
@@ -168,6 +188,7 @@ pub fn run(study: &PowertrainStudy) -> Result<PowertrainRun, JobError> {
         ))
     });
     Ok(PowertrainRun {
+        robust,
         layout,
         layout_axis_angles,
         model,

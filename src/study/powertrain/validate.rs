@@ -154,12 +154,23 @@ impl Check<'_> {
                         0.0,
                         -system.bodies[0].mass * units.standard_gravity(),
                     ),
+                    drive_torque: drive.as_ref().map(|d| crankshaft_axis * d.reaction()),
                 }
                 .layout(l)?,
             ),
             None => None,
         };
+        let robust = match &file.robust {
+            Some(r) => Some(super::robust::robust(
+                self.loc,
+                r,
+                &system,
+                layout.is_some(),
+            )?),
+            None => None,
+        };
         Ok(PowertrainStudy {
+            robust,
             path: self.loc.path.to_path_buf(),
             name: file.study.name.clone(),
             description: file.study.description.clone(),
