@@ -347,13 +347,14 @@ impl<'a> Evaluator<'a> {
                 ConstraintKind::Response {
                     factor,
                     band_hz,
+                    measure,
                     limit,
                     load_case,
                     ..
                 } => Some((
                     Measure {
                         output: 0,
-                        kind: MeasureKind::Peak,
+                        kind: *measure,
                         band_hz: *band_hz,
                         normalise_static: false,
                         weighting: crate::analysis::comfort::weighting::Weighting::Wk,
@@ -458,6 +459,51 @@ impl<'a> Evaluator<'a> {
         );
         measure_value(&engine, 0, m, 1.0)
     }
+}
+
+/// Resolve every relative limit of `problem` (`limit_relative_to_as_built`, `…_db`): its
+/// constraint's value at the as-built design ([`DesignSpace::as_built`]: the variables'
+/// `as_built` values, else the design case's own) times its ratio. One evaluation, done once
+/// when the study is read, so every run, sweep and report sees the same limits.
+pub fn resolve_relative_limits(
+    baseline: super::Baseline,
+    problem: &mut super::problem::Problem,
+) -> Result<(), SingularAt> {
+    use super::problem::LimitBasis;
+    let relative = |k: &ConstraintKind| {
+        matches!(
+            k,
+            ConstraintKind::Response {
+                basis: LimitBasis::RelativeToAsBuilt { .. },
+                ..
+            }
+        )
+    };
+    if !problem.constraints.iter().any(|c| relative(&c.kind)) {
+        return Ok(());
+    }
+    let values: Vec<f64> = {
+        let ev = Evaluator::new(DesignSpace::new(baseline, problem));
+        let e = ev.evaluate(&ev.space.as_built())?;
+        e.constraints.iter().map(|c| c.value).collect()
+    };
+    for (c, v) in problem.constraints.iter_mut().zip(values) {
+        if let ConstraintKind::Response {
+            limit,
+            basis:
+                LimitBasis::RelativeToAsBuilt {
+                    ratio,
+                    as_built_value,
+                    ..
+                },
+            ..
+        } = &mut c.kind
+        {
+            *as_built_value = v;
+            *limit = *ratio * v;
+        }
+    }
+    Ok(())
 }
 
 /// Frequency points of the road-ride integral, log-spaced over the band.

@@ -1,8 +1,8 @@
 //! The pitch-plane FRF problem as a [`SmoothProblem`]: the [`Evaluator`]'s designs are its
 //! [`Evaluation`]s, the objective points are the active band peaks (or the single RMS or
 //! road-ride value), the constraint points are each response constraint's active peaks
-//! (normalised by its limit) or a scalar constraint's one value; the gradients are
-//! [`super::sensitivity::gradients`].
+//! (normalised by its limit), a band r.m.s. constraint's one value or a scalar constraint's;
+//! the gradients are [`super::sensitivity::gradients`].
 //!
 //! Neighbours: values from [`super::evaluate`], gradients from [`super::sensitivity`]; the
 //! solvers of [`super::sqp`] and [`super::derivative_free`] see only the trait.
@@ -53,6 +53,8 @@ impl SmoothProblem for Evaluator<'_> {
             .zip(g.constraints)
             .map(|(cv, gi)| {
                 let values: Vec<f64> = match &cv.response {
+                    // A band r.m.s. is one smooth value, linearised once (like the objective's).
+                    Some(r) if gi.len() != r.points.len() => vec![cv.normalised],
                     Some(r) => {
                         let limit = cv.value / (cv.normalised + 1.0);
                         r.points.iter().map(|p| p.1 / limit - 1.0).collect()

@@ -108,7 +108,10 @@ impl Variable {
 pub enum MeasureKind {
     /// Refined maximum over the band (band edges included).
     Peak,
-    /// √(1/(f2 − f1) ∫ |H|² df).
+    /// The r.m.s. over frequency of |H| across the band, √(∫ |H|² df / (f2 − f1)): the
+    /// amplitude of a flat spectrum with the same energy over f1–f2. ∫ by Simpson's rule on
+    /// [`super::evaluate::RMS_POINTS`] evenly spaced points, band edges included (not on the
+    /// study's frequency grid: the integral must not depend on how the plots are sampled).
     Rms,
     /// ISO 2631-1 frequency-weighted r.m.s. of an acceleration output on an ISO 8608 road:
     /// √∫ |W(f)·H_road(f)|² S_road(f) df over the band.
@@ -160,11 +163,31 @@ pub struct Objective {
     pub case: usize,
 }
 
+/// How a response constraint's limit was written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LimitBasis {
+    /// `limit = …`: a number in the quantity's units.
+    Absolute,
+    /// `limit_relative_to_as_built = ratio` (1.0: no worse than as built) or
+    /// `limit_relative_to_as_built_db = dB` (ratio = 10^(dB/20), an amplitude ratio): the
+    /// limit is ratio × the constraint's value at the as-built design, evaluated once when
+    /// the study is loaded ([`super::evaluate::resolve_relative_limits`]).
+    RelativeToAsBuilt {
+        /// Limit over the as-built value.
+        ratio: f64,
+        /// The margin as written in dB, where it was written so.
+        db: Option<f64>,
+        /// The constraint's value at the as-built design (NaN until resolved).
+        as_built_value: f64,
+    },
+}
+
 /// What a constraint bounds.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ConstraintKind {
-    /// Peak amplitude (response per unit force × force amplitude × factor) ≤ limit over a band:
-    /// engine travel across a mount, wheel displacement, dynamic tyre load.
+    /// Peak or band r.m.s. amplitude (response per unit force × force amplitude × factor) ≤
+    /// limit over a band: engine travel across a mount, wheel displacement, dynamic tyre
+    /// load, any output (a force into the body, a body acceleration).
     Response {
         /// The response measured (built from connectors or an output).
         probe: Probe,
@@ -172,8 +195,12 @@ pub enum ConstraintKind {
         factor: f64,
         /// Band, Hz.
         band_hz: (f64, f64),
-        /// Upper limit.
+        /// Peak or r.m.s. over the band ([`MeasureKind::WeightedRms`] is refused).
+        measure: MeasureKind,
+        /// Upper limit, in the quantity's units (resolved from `basis` when relative).
         limit: f64,
+        /// How the limit was written.
+        basis: LimitBasis,
         /// The load case the response is to (0: `[excitation]`); the value is scaled by
         /// that load case's amplitude.
         load_case: usize,

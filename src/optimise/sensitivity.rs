@@ -23,7 +23,7 @@ use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::SingularAt;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Quantity};
 
-use super::evaluate::{Assembled, Evaluation, Evaluator};
+use super::evaluate::{Assembled, Evaluation, Evaluator, MeasureValue};
 
 type C64 = Complex<f64>;
 
@@ -199,9 +199,9 @@ fn road_objective_gradient(ev: &Evaluator, u: &[f64]) -> Vec<f64> {
 }
 
 /// d RMS = (1/RMS) · mean(a · da) with the same Simpson weights as the value, from the
-/// gradients of |H| at each quadrature point.
-fn rms_gradient(eval: &Evaluation, point_gradients: &[Vec<f64>], n: usize) -> Vec<f64> {
-    let pts = &eval.objective.points;
+/// gradients of |H| at each quadrature point (`rms` the measure's value and points).
+fn rms_gradient(rms: &MeasureValue, point_gradients: &[Vec<f64>], n: usize) -> Vec<f64> {
+    let pts = &rms.points;
     let m = pts.len();
     let mut g = vec![0.0; n];
     for (i, (p, gi)) in pts.iter().zip(point_gradients).enumerate() {
@@ -216,7 +216,7 @@ fn rms_gradient(eval: &Evaluation, point_gradients: &[Vec<f64>], n: usize) -> Ve
             g[j] += w * p.1 * gi[j];
         }
     }
-    let norm = 3.0 * (m - 1) as f64 * eval.objective.value;
+    let norm = 3.0 * (m - 1) as f64 * rms.value;
     g.iter().map(|v| v / norm).collect()
 }
 
@@ -287,7 +287,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
         point_grads(0, &eval.objective.points, 1.0, om.normalise_static)?
     };
     if om.kind == MeasureKind::Rms {
-        objective = vec![rms_gradient(eval, &objective, n)];
+        objective = vec![rms_gradient(&eval.objective, &objective, n)];
     }
     let mut constraints = Vec::with_capacity(problem.constraints.len());
     let mut probe = 1;
@@ -297,15 +297,23 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                 factor,
                 limit,
                 load_case,
+                measure,
                 ..
             } => {
                 let force = load_cases[*load_case].force.abs();
-                let pts = &cv
-                    .response
-                    .as_ref()
-                    .map(|r| r.points.clone())
-                    .unwrap_or_default();
-                let g = point_grads(probe, pts, force * factor / limit, false)?;
+                let scale = force * factor / limit;
+                let response = cv.response.as_ref();
+                let pts = response.map(|r| r.points.clone()).unwrap_or_default();
+                let mut g = point_grads(probe, &pts, scale, false)?;
+                if let (MeasureKind::Rms, Some(r)) = (measure, response) {
+                    // The points carry |H|·force·factor; the r.m.s. of g's scaled points.
+                    let normalised = MeasureValue {
+                        value: r.value / limit,
+                        at_hz: r.at_hz,
+                        points: r.points.iter().map(|&(f, a)| (f, a / limit)).collect(),
+                    };
+                    g = vec![rms_gradient(&normalised, &g, n)];
+                }
                 probe += 1;
                 constraints.push(g);
             }

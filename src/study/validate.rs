@@ -96,7 +96,7 @@ impl Validator<'_> {
             ),
             None => None,
         };
-        Ok(Study {
+        let mut study = Study {
             path: self.loc.path.to_path_buf(),
             name: self.file.study.name.clone(),
             description: self.file.study.description.clone(),
@@ -118,7 +118,9 @@ impl Validator<'_> {
             shake,
             rigid_counterpart: self.rigid_counterpart()?,
             simulation,
-        })
+        };
+        super::optimisation::resolve_limits(self.loc, &self.file.constraints, &mut study)?;
+        Ok(study)
     }
 
     fn grid(&self) -> Result<FrequencyGrid> {

@@ -21,6 +21,7 @@ pub use crate::analysis::den_hartog::DenHartog;
 pub use crate::optimise::problem::*;
 pub use derived::{Derived, DerivedOp};
 pub use schema::Operand;
+pub(in crate::study) use validate::resolve_limits;
 pub(crate) use schema::{
     CarpetSpec, ConstraintSpec, DenHartogSpec, DerivedSpec, MethodSpec, ObjectiveSpec, ParetoSpec,
     RawOptimisation, VariableSpec,

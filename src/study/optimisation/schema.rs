@@ -150,6 +150,12 @@ pub(crate) struct ConstraintSpec {
     pub(crate) estimate: Option<Spanned<String>>,
     pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
     pub(crate) limit: Option<Spanned<f64>>,
+    /// The limit as a ratio of the as-built design's value (1.0: no worse than as built).
+    pub(crate) limit_relative_to_as_built: Option<Spanned<f64>>,
+    /// The limit as a margin in dB (20 log10) on the as-built design's value.
+    pub(crate) limit_relative_to_as_built_db: Option<Spanned<f64>>,
+    /// For response constraints: `peak` (default) or `rms` over the band.
+    pub(crate) measure: Option<Spanned<MeasureKindSpec>>,
     pub(crate) min: Option<Spanned<f64>>,
     pub(crate) max: Option<Spanned<f64>>,
     pub(crate) idle_hz: Option<Spanned<f64>>,

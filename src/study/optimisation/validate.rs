@@ -11,8 +11,8 @@ use super::schema::{
 use super::{span, Context, Result};
 use crate::model::Probe;
 use crate::optimise::problem::{
-    Algorithm, Carpet, Constraint, ConstraintKind, Method, Objective, Pareto, Problem, Target,
-    Variable,
+    Algorithm, Carpet, Constraint, ConstraintKind, LimitBasis, MeasureKind, Method, Objective,
+    Pareto, Problem, Target, Variable,
 };
 use crate::optimise::problem::{DEFAULT_STARTS, MAX_STARTS};
 
@@ -218,16 +218,123 @@ impl Context<'_> {
         }
     }
 
-    fn positive_limit(&self, c: &ConstraintSpec, key: &str) -> Result<f64> {
-        let l = self.need(c, key, &c.limit, "limit")?;
-        if l <= 0.0 {
-            return self.err(
-                c.limit.as_ref().map(span).unwrap_or(0..0),
-                &format!("{key}.limit"),
-                "the limit must be > 0",
-            );
+    /// A response constraint's limit: exactly one of `limit` (> 0, the quantity's units),
+    /// `limit_relative_to_as_built` (a ratio > 0) and `limit_relative_to_as_built_db` (dB,
+    /// amplitude: ratio = 10^(dB/20)). A relative limit is resolved against the as-built
+    /// design once the whole study is read.
+    fn response_limit(&self, c: &ConstraintSpec, key: &str) -> Result<(f64, LimitBasis)> {
+        const KEYS: [&str; 3] = [
+            "limit",
+            "limit_relative_to_as_built",
+            "limit_relative_to_as_built_db",
+        ];
+        let given: Vec<(&str, &Spanned<f64>)> = KEYS
+            .iter()
+            .zip([
+                &c.limit,
+                &c.limit_relative_to_as_built,
+                &c.limit_relative_to_as_built_db,
+            ])
+            .filter_map(|(k, v)| v.as_ref().map(|v| (*k, v)))
+            .collect();
+        let (field, value) = match given.as_slice() {
+            [one] => *one,
+            [] => {
+                return self.err(
+                    span(&c.kind),
+                    key,
+                    "missing limit: give exactly one of `limit`, `limit_relative_to_as_built` \
+                     (ratio, 1.0 = no worse than as built) or `limit_relative_to_as_built_db`",
+                )
+            }
+            [(a, _), (b, second), ..] => {
+                return self.err(
+                    span(second),
+                    &format!("{key}.{b}"),
+                    format!(
+                        "expected exactly one of `limit`, `limit_relative_to_as_built`, \
+                         `limit_relative_to_as_built_db`; found `{a}` and `{b}`"
+                    ),
+                )
+            }
+        };
+        let x = *value.get_ref();
+        let at = span(value);
+        let fkey = format!("{key}.{field}");
+        if !x.is_finite() {
+            return self.err(at, &fkey, format!("expected a finite number, found {x}"));
         }
-        Ok(l)
+        match field {
+            "limit" if x > 0.0 => Ok((x, LimitBasis::Absolute)),
+            "limit" => self.err(at, &fkey, format!("expected a limit > 0, found {x}")),
+            "limit_relative_to_as_built" if x > 0.0 && x <= 1e6 => Ok((
+                f64::NAN,
+                LimitBasis::RelativeToAsBuilt {
+                    ratio: x,
+                    db: None,
+                    as_built_value: f64::NAN,
+                },
+            )),
+            "limit_relative_to_as_built" => self.err(
+                at,
+                &fkey,
+                format!("expected a ratio to the as-built value in (0, 1e6], found {x}"),
+            ),
+            _ if x.abs() <= 120.0 => Ok((
+                f64::NAN,
+                LimitBasis::RelativeToAsBuilt {
+                    ratio: 10f64.powf(x / 20.0),
+                    db: Some(x),
+                    as_built_value: f64::NAN,
+                },
+            )),
+            _ => self.err(
+                at,
+                &fkey,
+                format!("expected a margin in dB between −120 and 120, found {x}"),
+            ),
+        }
+    }
+
+    /// A response constraint's measure: `peak` (default) or `rms`.
+    fn response_measure(&self, c: &ConstraintSpec, key: &str) -> Result<MeasureKind> {
+        match &c.measure {
+            None => Ok(MeasureKind::Peak),
+            Some(m) => match MeasureKind::from(*m.get_ref()) {
+                MeasureKind::WeightedRms => self.err(
+                    span(m),
+                    &format!("{key}.measure"),
+                    "expected \"peak\" or \"rms\" for a constraint, found \"weighted_rms\"",
+                ),
+                k => Ok(k),
+            },
+        }
+    }
+
+    /// Keys only a response constraint reads, refused on a scalar one.
+    fn refuse_response_keys(&self, c: &ConstraintSpec, key: &str) -> Result<()> {
+        let spans = [
+            ("measure", c.measure.as_ref().map(span)),
+            (
+                "limit_relative_to_as_built",
+                c.limit_relative_to_as_built.as_ref().map(span),
+            ),
+            (
+                "limit_relative_to_as_built_db",
+                c.limit_relative_to_as_built_db.as_ref().map(span),
+            ),
+        ];
+        for (field, at) in spans {
+            if let Some(at) = at {
+                return self.err(
+                    at,
+                    &format!("{key}.{field}"),
+                    "only a response constraint (engine_travel, connector_deflection, \
+                     tyre_load, output) takes this key",
+                );
+            }
+        }
+        Ok(())
     }
 
     /// Engine travel, connector deflection or tyre load: one response constraint per listed
@@ -241,7 +348,8 @@ impl Context<'_> {
         let connectors =
             self.connectors(&c.connectors, span(&c.kind), &format!("{key}.connectors"))?;
         let band_hz = self.constraint_band(c, key)?;
-        let limit = self.positive_limit(c, key)?;
+        let (limit, basis) = self.response_limit(c, key)?;
+        let measure = self.response_measure(c, key)?;
         let load_case = self.load_case(c.load_case.as_ref(), &format!("{key}.load_case"))?;
         let force = *c.kind.get_ref() == ConstraintKindSpec::TyreLoad;
         Ok(connectors
@@ -262,7 +370,9 @@ impl Context<'_> {
                         },
                         factor: if force { conn.stiffness } else { 1.0 },
                         band_hz,
+                        measure,
                         limit,
+                        basis,
                         load_case,
                     },
                 }
@@ -288,18 +398,22 @@ impl Context<'_> {
                     (None, Some(band)) => band,
                     _ => self.constraint_band(c, &key)?,
                 };
+                let (limit, basis) = self.response_limit(c, &key)?;
                 Ok(vec![Constraint {
                     name,
                     kind: ConstraintKind::Response {
                         probe: self.outputs[output].clone(),
                         factor: 1.0,
                         band_hz,
-                        limit: self.positive_limit(c, &key)?,
+                        measure: self.response_measure(c, &key)?,
+                        limit,
+                        basis,
                         load_case,
                     },
                 }])
             }
             ConstraintKindSpec::DampingFactor => {
+                self.refuse_response_keys(c, &key)?;
                 let Some(e) = &c.estimate else {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
@@ -332,6 +446,7 @@ impl Context<'_> {
                 }])
             }
             ConstraintKindSpec::Isolation => {
+                self.refuse_response_keys(c, &key)?;
                 let Some(e) = &c.estimate else {
                     return self.err(span(&c.kind), &key, "missing field `estimate`");
                 };
@@ -567,4 +682,80 @@ impl Context<'_> {
             pareto,
         }))
     }
+}
+
+/// Resolve the study's relative limits against its as-built design
+/// ([`crate::optimise::evaluate::resolve_relative_limits`]); a singular as-built design or an
+/// as-built value of zero (no ratio of it is a limit) is an error at the constraint's limit key.
+pub(in crate::study) fn resolve_limits(
+    loc: &super::Locator,
+    specs: &[ConstraintSpec],
+    study: &mut super::super::Study,
+) -> Result<()> {
+    let Some(mut problem) = study.optimisation.take() else {
+        return Ok(());
+    };
+    let at = |name: &str| {
+        let spec = specs.iter().find(|c| c.name.get_ref() == name);
+        let field = spec.and_then(|c| {
+            c.limit_relative_to_as_built
+                .as_ref()
+                .map(|v| ("limit_relative_to_as_built", span(v)))
+                .or_else(|| {
+                    c.limit_relative_to_as_built_db
+                        .as_ref()
+                        .map(|v| ("limit_relative_to_as_built_db", span(v)))
+                })
+        });
+        field.map_or((String::from("limit"), 0..0), |(f, s)| (f.to_string(), s))
+    };
+    let relative: Vec<&Constraint> = problem
+        .constraints
+        .iter()
+        .filter(|c| {
+            matches!(
+                c.kind,
+                ConstraintKind::Response {
+                    basis: LimitBasis::RelativeToAsBuilt { .. },
+                    ..
+                }
+            )
+        })
+        .collect();
+    if let Some(first) = relative.first() {
+        let name = first.name.split('.').next().unwrap_or(&first.name).to_string();
+        if let Err(e) =
+            crate::optimise::evaluate::resolve_relative_limits(study.baseline(), &mut problem)
+        {
+            let (field, s) = at(&name);
+            return Err(loc.invalid(
+                s,
+                &format!("constraints.{name}.{field}"),
+                format!("cannot evaluate the as-built design the relative limit is taken from: {e}"),
+            ));
+        }
+    }
+    for c in &problem.constraints {
+        if let ConstraintKind::Response {
+            limit,
+            basis: LimitBasis::RelativeToAsBuilt { as_built_value, .. },
+            ..
+        } = c.kind
+        {
+            if !(limit.is_finite() && limit > 0.0) {
+                let name = c.name.split('.').next().unwrap_or(&c.name).to_string();
+                let (field, s) = at(&name);
+                return Err(loc.invalid(
+                    s,
+                    &format!("constraints.{name}.{field}"),
+                    format!(
+                        "the as-built design's value is {as_built_value}: no ratio of it is a \
+                         limit > 0; give an absolute `limit`"
+                    ),
+                ));
+            }
+        }
+    }
+    study.optimisation = Some(problem);
+    Ok(())
 }
