@@ -2,8 +2,9 @@
 //! residual.
 //!
 //! At the design the SLP's linear subproblem (see [`super::sqp`]) is solved once more with a
-//! small trust radius [`KKT_RADIUS`], to gap and feasibility 10⁻¹². Clarabel's duals z ≥ 0 satisfy q + Aᵀz = 0, which for
-//! the epigraph LP reads
+//! small trust radius [`KKT_RADIUS`], to gap and feasibility 10⁻¹² (again with ρ =
+//! [`super::sqp::MAX_PENALTY`] when a multiplier reaches ρ's cap). Clarabel's duals z ≥ 0
+//! satisfy q + Aᵀz = 0, which for the epigraph LP reads
 //!
 //! ```text
 //! Σ_k λ_k = 1,   Σ_k λ_k ∇h_k/f0 + Σ_il μ_il ∇g_il + ν⁺ − ν⁻ = 0,   μ_i ≤ ρ
@@ -20,7 +21,8 @@
 //! Neighbours: the LP of [`super::sqp`], any [`SmoothProblem`].
 
 use super::smooth::SmoothProblem;
-use super::sqp::{solve_lp, Accuracy, Subproblem};
+use super::smooth::Linearisation;
+use super::sqp::{solve_lp, Accuracy, Subproblem, MAX_PENALTY, PENALTY};
 use super::OptimiseError;
 
 /// Trust radius of the multiplier LP (unit cube): small enough that only active rows bind.
@@ -62,10 +64,21 @@ pub fn kkt<P: SmoothProblem>(
     let u = problem.position(design);
     let lin = problem.linearise(design)?;
     let f0 = problem.objective(design).abs().max(f64::MIN_POSITIVE);
-    let lp = match solve_lp(&lin, &u, f0, KKT_RADIUS, Accuracy::Duals) {
-        Subproblem::Solved(lp) => lp,
-        Subproblem::Unsolved(_) | Subproblem::Failed(_) => return Ok(None),
+    let solve = |penalty| match solve_lp(&lin, &u, f0, KKT_RADIUS, Accuracy::Duals, penalty) {
+        Subproblem::Solved(lp) => Some(lp),
+        Subproblem::Unsolved(_) | Subproblem::Failed(_) => None,
     };
+    let Some(mut lp) = solve(PENALTY) else {
+        return Ok(None);
+    };
+    // μ_i ≤ ρ: a multiplier at the cap is the penalty's, not the constraint's; solve again
+    // with the largest penalty the SLP uses.
+    if capped(&lp.duals, &lin, PENALTY) {
+        match solve(MAX_PENALTY) {
+            Some(again) => lp = again,
+            None => return Ok(None),
+        }
+    }
     let z = &lp.duals;
     let n = u.len();
     let mut stationarity = vec![0.0; n];
@@ -119,4 +132,14 @@ pub fn kkt<P: SmoothProblem>(
         constraint_multipliers,
         residual,
     }))
+}
+
+/// True when some constraint's summed point duals reach the slack's cap `penalty`.
+fn capped(z: &[f64], lin: &Linearisation, penalty: f64) -> bool {
+    let mut row = lin.objective.len();
+    lin.constraints.iter().any(|points| {
+        let total: f64 = z[row..row + points.len()].iter().sum();
+        row += points.len() + 1;
+        total >= (1.0 - 1e-6) * penalty
+    })
 }

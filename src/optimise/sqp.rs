@@ -16,9 +16,11 @@
 //! iteration.
 //!
 //! Termination ([`Termination`]): converged when the predicted reduction or the trust radius
-//! falls below the tolerance; stalled when the radius collapses while clarabel returns no
-//! solution (a status other than solved, counted apart from rejected steps); subproblem
-//! failed, ending the run at once, when clarabel's settings or solver cannot be built.
+//! falls below the tolerance — at an infeasible design only once the penalty ρ has been
+//! raised tenfold up to [`MAX_PENALTY`]; stalled when the radius collapses while clarabel
+//! returns no solution (a status other than solved, counted apart from rejected steps);
+//! subproblem failed, ending the run at once, when clarabel's settings or solver cannot be
+//! built.
 //!
 //! Neighbours: the problem is any [`SmoothProblem`] (the FRF one in [`super::frf_problem`]);
 //! the merit is shared with [`super::derivative_free`].
@@ -35,10 +37,18 @@ use super::OptimiseError;
 /// Penalty weight on normalised constraint violation in the merit function and the LP.
 pub const PENALTY: f64 = 10.0;
 
+/// Largest penalty weight the SLP escalates to when it stops outside the feasible set.
+pub const MAX_PENALTY: f64 = 1e4;
+
 /// Exact-penalty merit of a design, with the objective scaled by `f0`.
 pub fn merit<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64) -> f64 {
+    merit_with(problem, d, f0, PENALTY)
+}
+
+/// [`merit`] with penalty weight `rho`.
+fn merit_with<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64, rho: f64) -> f64 {
     problem.objective(d) / f0
-        + PENALTY
+        + rho
             * problem
                 .constraints(d)
                 .iter()
@@ -84,6 +94,7 @@ pub(crate) fn solve_lp(
     f0: f64,
     delta: f64,
     accuracy: Accuracy,
+    penalty: f64,
 ) -> Subproblem {
     let n = u.len();
     let mc = lin.constraints.len();
@@ -135,7 +146,7 @@ pub(crate) fn solve_lp(
     let mut q = vec![0.0; nz];
     q[n] = 1.0;
     for qi in q.iter_mut().skip(n + 1) {
-        *qi = PENALTY;
+        *qi = penalty;
     }
     solve_linear_program(&a, &b, &q, n, accuracy)
 }
@@ -174,7 +185,8 @@ fn solve_linear_program(
         status => return Subproblem::Unsolved(status),
     }
     let z = &solver.solution.x;
-    let model_merit = z[n] + PENALTY * z[n + 1..].iter().map(|s| s.max(0.0)).sum::<f64>();
+    let penalty = q.get(n + 1).copied().unwrap_or(PENALTY);
+    let model_merit = z[n] + penalty * z[n + 1..].iter().map(|s| s.max(0.0)).sum::<f64>();
     Subproblem::Solved(Lp {
         du: z[..n].to_vec(),
         model_merit,
@@ -212,6 +224,19 @@ impl<P: SmoothProblem> Solver<P> for Slp {
     }
 }
 
+/// The SLP would stop at `e`: when `e` is infeasible and the penalty can still grow, weigh
+/// violation ten times more and reopen the trust region (true: go on). A merit minimum
+/// outside the feasible set means ρ is below the multipliers there (the l1 penalty is exact
+/// only for ρ above them); feasible runs never come here, so they are unchanged.
+fn escalate<P: SmoothProblem>(problem: &P, e: &P::Design, rho: &mut f64, delta: &mut f64) -> bool {
+    if problem.feasible(e) || *rho >= MAX_PENALTY {
+        return false;
+    }
+    *rho *= 10.0;
+    *delta = delta.max(0.05);
+    true
+}
+
 /// Run the SLP from the evaluated design `start` (counted as the first evaluation).
 pub fn minimise<P: SmoothProblem>(
     problem: &P,
@@ -224,6 +249,7 @@ pub fn minimise<P: SmoothProblem>(
     let mut e = start.clone();
     let f0 = problem.objective(&e).abs().max(f64::MIN_POSITIVE);
     let mut delta: f64 = 0.25;
+    let mut rho = PENALTY;
     let mut evaluations = 1;
     let mut history = vec![(0, problem.objective(&e), problem.violation(&e), delta)];
     let mut termination = Termination::IterationLimit;
@@ -232,7 +258,7 @@ pub fn minimise<P: SmoothProblem>(
         iterations = it;
         progress.tick(it, problem.objective(&e));
         let lin = problem.linearise(&e)?;
-        let lp = match solve_lp(&lin, &u, f0, delta, Accuracy::Step) {
+        let lp = match solve_lp(&lin, &u, f0, delta, Accuracy::Step, rho) {
             Subproblem::Solved(lp) => lp,
             Subproblem::Failed(message) => {
                 termination = Termination::SubproblemFailed { message };
@@ -252,8 +278,11 @@ pub fn minimise<P: SmoothProblem>(
                 continue;
             }
         };
-        let here = merit(problem, &e, f0);
+        let here = merit_with(problem, &e, f0, rho);
         let predicted = here - lp.model_merit;
+        if predicted <= 1e-3 * tolerance && escalate(problem, &e, &mut rho, &mut delta) {
+            continue;
+        }
         if predicted <= 1e-3 * tolerance {
             termination = Termination::Converged {
                 criterion: Criterion::PredictedReduction,
@@ -267,7 +296,7 @@ pub fn minimise<P: SmoothProblem>(
             .collect();
         let en = problem.evaluate_unit(&un)?;
         evaluations += 1;
-        let actual = here - merit(problem, &en, f0);
+        let actual = here - merit_with(problem, &en, f0, rho);
         let step = lp.du.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
         if actual >= 0.1 * predicted {
             u = un;
@@ -279,6 +308,9 @@ pub fn minimise<P: SmoothProblem>(
             delta *= 0.3;
         }
         history.push((it, problem.objective(&e), problem.violation(&e), delta));
+        if delta < tolerance && escalate(problem, &e, &mut rho, &mut delta) {
+            continue;
+        }
         if delta < tolerance {
             termination = Termination::Converged {
                 criterion: Criterion::TrustRadius,

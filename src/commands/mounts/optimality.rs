@@ -16,12 +16,14 @@ use super::run::MountsRun;
 pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
     match kind {
         ConstraintKind::Response { factor, probe, .. } => {
-            if *factor != 1.0 {
+            if *factor != 1.0 || probe.quantity == crate::model::Quantity::Force {
                 study.units.force().into()
-            } else if probe.is_rotation() {
-                "rad".into()
             } else {
-                study.units.length().into()
+                // Per unit force × a force: the response's own unit.
+                let per_force = crate::model::probe::response_unit(study.units, probe);
+                let f = format!("/{}", study.units.force());
+                let unit = per_force.strip_suffix(&f).unwrap_or(&per_force);
+                unit.trim_start_matches('(').trim_end_matches(')').to_string()
             }
         }
         ConstraintKind::DampingFactor { .. } => "1".into(),
