@@ -3,7 +3,9 @@
 #   1. criterion (benches/optimise.rs): one six-DOF evaluation, the SLP runs of the A.4
 #      absorber and of the main job, the main job end to end in memory;
 #   2. the main job through the binary (`optimise mounts studies/hillman_minx_1968.toml`),
-#      timed with hyperfine if installed (else bash `time`), best of 5;
+#      timed with hyperfine if installed (else bash `time`), best of 5; and the README's
+#      main job (`optimise mounts studies/hillman_minx_1968_shake.toml`, three load cases)
+#      on 2 and 1 threads, best of 5;
 #   3. benches/optimise_scipy.py: the same two problems in numpy, solved with SLSQP and
 #      differential evolution (seeded), compared with the Rust optimum.csv of each study;
 # then a side-by-side summary: time to optimum, ratios, objective agreement, the aims.
@@ -57,6 +59,18 @@ else
         echo "$s $e" | awk '{printf "%.4f\n", $2 - $1}'
     done | tee "$WORK/times.txt"
 fi
+
+echo
+echo "== the README's main job (shake study, three load cases) through the binary, best of 5"
+for threads in 2 1; do
+    for i in 1 2 3 4 5; do
+        s=$(date +%s.%N)
+        RAYON_NUM_THREADS=$threads "$BIN" mounts studies/hillman_minx_1968_shake.toml \
+            --out "$WORK/shake_timed" >/dev/null
+        e=$(date +%s.%N)
+        echo "$s $e" | awk '{printf "%.4f\n", $2 - $1}'
+    done | sort -n | head -1 | sed "s/^/shake main job, $threads thread(s), best of 5: /; s/$/ s/"
+done
 
 echo
 echo "== scipy (benches/optimise_scipy.py)"

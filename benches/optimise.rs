@@ -12,6 +12,10 @@
 //! * `optimise/slp_six_dof`: the main job's SLP run alone (time to optimum).
 //! * `optimise/main_job_six_dof`: `shake::commands::mounts` end to end — as-built evaluation,
 //!   SLP, Nelder–Mead cross-check, 25 × 25 carpet, 5⁴ Pareto sample, report — in memory.
+//! * `optimise/main_job_shake`: the same on the README's main study
+//!   (`studies/hillman_minx_1968_shake.toml`: six variables, three load cases — tyre force,
+//!   the engine's second order, the road — relative limits resolved at load, 16 starts, the
+//!   verdict's relaxed re-solves).
 //!
 //! `benches/compare_optimise.sh` runs this, the binary and the scipy version side by side.
 
@@ -73,6 +77,11 @@ fn benches(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.bench_function("main_job_six_dof", |b| {
         b.iter(|| shake::commands::mounts(black_box(&six_dof)).expect("the main job runs"))
+    });
+    let shake_study = study("hillman_minx_1968_shake.toml");
+    g.measurement_time(Duration::from_secs(20));
+    g.bench_function("main_job_shake", |b| {
+        b.iter(|| shake::commands::mounts(black_box(&shake_study)).expect("the main job runs"))
     });
     g.finish();
 }

@@ -14,6 +14,7 @@ mod plots;
 mod quantities;
 mod render;
 pub mod run;
+pub mod verdict;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 

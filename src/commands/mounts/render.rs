@@ -42,6 +42,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
             "**Goal not reached: {s}.** The best point found is reported below."
         ));
     }
+    if super::verdict::wanted(r.problem) {
+        super::verdict::section(r, &obj_unit, &mut md);
+    }
     let vt = variables_table(r);
     md.heading("Design variables").table(&vt);
     objective_section(r, &obj_unit, &mut md);
@@ -80,6 +83,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         if best.feasible() { "" } else { ", INFEASIBLE" },
         super::optimality::console_text(r, &obj_unit)
     );
+    if super::verdict::wanted(r.problem) {
+        out.console.push_str(&super::verdict::console(r, &obj_unit));
+    }
     if let Some(i) = r.beaten_by {
         out.warnings.push(super::optimality::beaten_text(r, i));
     }

@@ -117,6 +117,9 @@ pub struct MountsRun<'a> {
     pub den_hartog: Option<DenHartogRun>,
     /// The summary's quantities (modes, decoupled estimates as built), for seeds.
     pub summary: BTreeMap<String, f64>,
+    /// Each binding response limit relaxed 10 % and re-solved (studies posed against the
+    /// as-built car only: [`super::verdict::wanted`]).
+    pub relaxed: Vec<super::verdict::Relaxed>,
 }
 
 impl MountsRun<'_> {
@@ -168,6 +171,12 @@ pub fn run_mounts<'a>(
     };
     let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
     let kkt = kkt(&ev, best)?;
+    let relaxed = if super::verdict::wanted(problem) {
+        progress.stage("verdict: binding limits relaxed 10 %");
+        super::verdict::relaxations(&ev, best, kkt.as_ref())?
+    } else {
+        Vec::new()
+    };
     let carpet = match &problem.carpet {
         Some(c) => {
             progress.stage("carpet");
@@ -207,6 +216,7 @@ pub fn run_mounts<'a>(
         pareto,
         den_hartog,
         summary: super::super::quantities(study)?.values,
+        relaxed,
         main,
     })
 }

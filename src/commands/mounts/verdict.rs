@@ -1,0 +1,349 @@
+//! The verdict of `optimise mounts` in an engineer's words: what the mounts, dampers and
+//! bushes should be (each variable as built → optimum), what binds and what relaxing it by
+//! 10 % buys (re-solved, not extrapolated), which variables sit on a bound and what the bound
+//! costs, and what the optimum costs in noise, travel and road holding against the as-built
+//! car. Written for studies posed against the as-built car (a `limit_relative_to_as_built`
+//! on some constraint): the answer to "what should they be, and what does it cost".
+//!
+//! [`relaxations`] runs in the job's run stage (it re-solves); [`section`] and [`console`]
+//! only format the [`MountsRun`].
+
+use crate::optimise::evaluate::{Evaluation, Evaluator};
+use crate::optimise::kkt::{Bound, Kkt};
+use crate::optimise::problem::{ConstraintKind, LimitBasis, Problem};
+use crate::optimise::solver::{NoProgress, Solver};
+use crate::optimise::sqp::Slp;
+use crate::optimise::DesignSpace;
+use crate::report::markdown::Markdown;
+use crate::report::table::{sig, Table};
+
+use super::super::JobError;
+use super::optimality::{constraint_unit, multiplier};
+use super::run::MountsRun;
+
+/// How much a binding limit is relaxed to see what it buys.
+pub const RELAXATION: f64 = 0.10;
+
+/// A constraint's limit relaxed by [`RELAXATION`] and the problem re-solved from the optimum.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Relaxed {
+    /// Index of the constraint.
+    pub constraint: usize,
+    /// The relaxed limit, in the constraint's units.
+    pub limit: f64,
+    /// The re-solved objective (`None` when no feasible design was found).
+    pub objective: Option<f64>,
+}
+
+/// True when the study poses its problem against the as-built car.
+pub fn wanted(problem: &Problem) -> bool {
+    problem.constraints.iter().any(|c| {
+        matches!(
+            c.kind,
+            ConstraintKind::Response {
+                basis: LimitBasis::RelativeToAsBuilt { .. },
+                ..
+            }
+        )
+    })
+}
+
+/// A response constraint binds when it is within 10⁻⁶ of its limit with a positive multiplier.
+fn binding(best: &Evaluation, kkt: Option<&Kkt>, i: usize) -> bool {
+    best.constraints[i].normalised > -1e-6
+        && kkt.is_some_and(|k| k.constraint_multipliers[i] > 0.0)
+}
+
+/// Re-solve with each binding response limit relaxed by 10 %, one at a time, from `best`.
+pub fn relaxations(
+    ev: &Evaluator,
+    best: &Evaluation,
+    kkt: Option<&Kkt>,
+) -> Result<Vec<Relaxed>, JobError> {
+    let problem = ev.space.problem;
+    let mut out = Vec::new();
+    for i in 0..problem.constraints.len() {
+        if !binding(best, kkt, i) {
+            continue;
+        }
+        let mut relaxed = problem.clone();
+        let ConstraintKind::Response { limit, .. } = &mut relaxed.constraints[i].kind else {
+            continue;
+        };
+        *limit *= 1.0 + RELAXATION;
+        let new_limit = *limit;
+        let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, &relaxed));
+        let slp = Slp {
+            tolerance: problem.method.tolerance,
+            max_iterations: problem.method.max_iterations,
+        };
+        let start = ev2.evaluate(&best.x)?;
+        let outcome = slp.minimise(&ev2, &start, &mut NoProgress)?;
+        let found = &outcome.best;
+        out.push(Relaxed {
+            constraint: i,
+            limit: new_limit,
+            objective: found
+                .feasible()
+                .then(|| found.objective.value.min(best.objective.value)),
+        });
+    }
+    Ok(out)
+}
+
+/// "+12 %" or "−3.4 %" from `from` to `to`; "" when `from` is 0.
+fn change(from: f64, to: f64) -> String {
+    if from == 0.0 {
+        return if to == 0.0 { "none".into() } else { "added".into() };
+    }
+    let p = 100.0 * (to / from - 1.0);
+    format!("{}{} %", if p < 0.0 { "−" } else { "+" }, sig(p.abs(), 3))
+}
+
+/// Amplitude ratio in dB, 20 log10(to/from).
+fn db(from: f64, to: f64) -> String {
+    if from > 0.0 && to > 0.0 {
+        let d = 20.0 * (to / from).log10();
+        format!("{}{:.2} dB", if d < 0.0 { "−" } else { "+" }, d.abs())
+    } else {
+        "n/a".into()
+    }
+}
+
+/// Each variable: as built, optimum, change, bound and what the bound costs.
+fn variables_table(r: &MountsRun) -> Table {
+    let best = r.best();
+    let mut t = Table::new(&[
+        "variable",
+        "as built",
+        "optimum",
+        "change",
+        "unit",
+        "on a bound",
+    ]);
+    for (i, v) in r.problem.variables.iter().enumerate() {
+        t.push(vec![
+            v.name.clone(),
+            sig(r.as_built.x[i], 4),
+            sig(best.x[i], 4),
+            change(r.as_built.x[i], best.x[i]),
+            v.unit.clone(),
+            bound_cost(r, i),
+        ]);
+    }
+    t
+}
+
+/// "lower (0.25): moving it 10 % further would lower the objective by ≈ x" or "".
+fn bound_cost(r: &MountsRun, i: usize) -> String {
+    let Some(k) = &r.kkt else {
+        return String::new();
+    };
+    let v = &r.problem.variables[i];
+    let (name, at) = match k.bounds[i] {
+        Bound::Free => return String::new(),
+        Bound::Lower => ("lower", v.lower),
+        Bound::Upper => ("upper", v.upper),
+    };
+    if at == 0.0 {
+        // A rate or rate scale cannot go below nothing: the multiplier says each bit costs.
+        return format!(
+            "{name} (0): none wanted — any of it makes the objective worse (bound multiplier \
+             {} per unit-cube length)",
+            sig(k.bound_multipliers[i], 3)
+        );
+    }
+    // 10 % of the bound's value, in unit-cube length.
+    let dx = RELAXATION * at.abs();
+    let du = if v.log {
+        (1.0 + RELAXATION).ln() / (v.upper / v.lower).ln()
+    } else {
+        dx / (v.upper - v.lower)
+    };
+    format!(
+        "{name} ({}): bound multiplier {} per unit-cube length, ≈ {} less objective for the \
+         bound moved 10 %",
+        sig(at, 4),
+        sig(k.bound_multipliers[i], 3),
+        sig(k.bound_multipliers[i] * du, 3)
+    )
+}
+
+/// Each constraint: as built, optimum, change in dB, its limit, binding, multiplier and what
+/// 10 % more of it buys.
+fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
+    let best = r.best();
+    let mut t = Table::new(&[
+        "constraint",
+        "as built",
+        "optimum",
+        "change",
+        "limit",
+        "unit",
+        "binds",
+        "multiplier",
+        "10 % more limit gives",
+    ]);
+    for (i, c) in r.problem.constraints.iter().enumerate() {
+        let (a, b) = (r.as_built.constraints[i].value, best.constraints[i].value);
+        let limit = b + best.constraints[i].margin;
+        let relaxed = r.relaxed.iter().find(|x| x.constraint == i);
+        let binds = binding(best, r.kkt.as_ref(), i);
+        t.push(vec![
+            c.name.clone(),
+            sig(a, 4),
+            sig(b, 4),
+            match c.kind {
+                ConstraintKind::Response { .. } => db(a, b),
+                _ => change(a, b),
+            },
+            limit_text(&c.kind, limit),
+            constraint_unit(r.study, &c.kind),
+            if binds { "yes" } else { "no" }.into(),
+            multiplier(r, i).map_or("n/a".into(), |m| {
+                format!("{} {obj_unit} per {}", sig(m, 3), constraint_unit(r.study, &c.kind))
+            }),
+            match relaxed {
+                Some(Relaxed {
+                    objective: Some(o),
+                    ..
+                }) => format!("{} ({})", sig(*o, 4), change(best.objective.value, *o)),
+                Some(Relaxed {
+                    objective: None, ..
+                }) => "no feasible re-solve".into(),
+                None if binds => "n/a (not a response limit)".into(),
+                None => String::new(),
+            },
+        ]);
+    }
+    t
+}
+
+/// The limit, with the as-built value and ratio it came from.
+fn limit_text(kind: &ConstraintKind, limit: f64) -> String {
+    match kind {
+        ConstraintKind::Response {
+            basis:
+                LimitBasis::RelativeToAsBuilt {
+                    ratio,
+                    db: Some(d),
+                    as_built_value,
+                },
+            ..
+        } => format!(
+            "{} ({d:+} dB on as built {}: ×{})",
+            sig(limit, 4),
+            sig(*as_built_value, 4),
+            sig(*ratio, 4)
+        ),
+        ConstraintKind::Response {
+            basis:
+                LimitBasis::RelativeToAsBuilt {
+                    ratio,
+                    as_built_value,
+                    ..
+                },
+            ..
+        } => format!(
+            "{} (×{} as built {})",
+            sig(limit, 4),
+            sig(*ratio, 4),
+            sig(*as_built_value, 4)
+        ),
+        _ => sig(limit, 4),
+    }
+}
+
+/// The sentences of the answer: objective gain, what binds, what sits on a bound.
+fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
+    let best = r.best();
+    let (a, b) = (r.as_built.objective.value, best.objective.value);
+    let mut lines = vec![format!(
+        "Objective {} {obj_unit} as built → {} at the optimum ({}, {}).",
+        sig(a, 4),
+        sig(b, 4),
+        change(a, b),
+        db(a, b)
+    )];
+    let binds: Vec<&str> = (0..r.problem.constraints.len())
+        .filter(|&i| binding(best, r.kkt.as_ref(), i))
+        .map(|i| r.problem.constraints[i].name.as_str())
+        .collect();
+    lines.push(if binds.is_empty() {
+        "No constraint binds: the optimum is limited by the variables' bounds alone.".into()
+    } else {
+        format!(
+            "Binding: {} — the optimum would improve if these were allowed to be worse.",
+            binds.join(", ")
+        )
+    });
+    let on_bound: Vec<String> = r
+        .kkt
+        .iter()
+        .flat_map(|k| k.bounds.iter().enumerate())
+        .filter(|(_, b)| **b != Bound::Free)
+        .map(|(i, b)| {
+            format!(
+                "{} ({})",
+                r.problem.variables[i].name,
+                if *b == Bound::Lower { "lower" } else { "upper" }
+            )
+        })
+        .collect();
+    if !on_bound.is_empty() {
+        lines.push(format!(
+            "On a bound: {}. Physics puts the optimum there — no modelled limit stops the \
+             variable first; what the bound costs is in the table (bound multiplier).",
+            on_bound.join(", ")
+        ));
+    }
+    lines
+}
+
+/// The report's "Verdict" section.
+pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
+    md.heading("Verdict: what the mounts, dampers and bushes should be, and what it costs");
+    md.para(&summary(r, obj_unit).join(" "));
+    md.table(&variables_table(r));
+    md.para(&format!(
+        "Constraints at the as-built design and at the optimum (change in dB for responses: \
+         20 log10(optimum/as built)). A multiplier is the objective's local gain per unit of \
+         limit; the last column re-solves the problem with that limit {} % looser, from the \
+         optimum (one SLP run), rather than extrapolating the multiplier.",
+        sig(100.0 * RELAXATION, 2)
+    ));
+    md.table(&constraints_table(r, obj_unit));
+}
+
+/// The short stdout block.
+pub fn console(r: &MountsRun, obj_unit: &str) -> String {
+    let best = r.best();
+    let mut text = String::from("verdict:\n");
+    for line in summary(r, obj_unit) {
+        text.push_str(&format!("  {line}\n"));
+    }
+    for (i, v) in r.problem.variables.iter().enumerate() {
+        text.push_str(&format!(
+            "  {}: {} → {} {} ({})\n",
+            v.name,
+            sig(r.as_built.x[i], 4),
+            sig(best.x[i], 4),
+            v.unit,
+            change(r.as_built.x[i], best.x[i])
+        ));
+    }
+    for (i, c) in r.problem.constraints.iter().enumerate() {
+        if let ConstraintKind::Response { .. } = c.kind {
+            let (a, b) = (r.as_built.constraints[i].value, best.constraints[i].value);
+            text.push_str(&format!(
+                "  {}: {} → {} {} ({})\n",
+                c.name,
+                sig(a, 4),
+                sig(b, 4),
+                constraint_unit(r.study, &c.kind),
+                db(a, b)
+            ));
+        }
+    }
+    text
+}
