@@ -191,7 +191,15 @@ fn exactly_one_limit_key_is_required() {
     assert!(negative.contains("ratio") && negative.contains("found -1"), "{negative}");
     let db = refused("limit_relative_to_as_built_db = 400");
     assert!(db.contains("dB") && db.contains("found 400"), "{db}");
-    let weighted = refused("limit = 1\nmeasure = \"weighted_rms\"");
+    let weighted = Study::from_str(
+        &path(),
+        &ONE_MASS
+            .replace("measure = \"rms\"", "measure = \"weighted_rms\"")
+            .replace("LIMIT", "limit = 1"),
+    )
+    .err()
+    .expect("refused")
+    .to_string();
     assert!(weighted.contains("constraints.z_rms.measure"), "{weighted}");
 }
 
