@@ -123,7 +123,10 @@ fn band_rms_gradient_matches_finite_differences() {
     };
     let fd = (at(h) - at(-h)) / (2.0 * h);
     let an = g.constraints[0][0][0];
-    assert!((an / fd - 1.0).abs() < 1e-5, "analytic {an}, finite difference {fd}");
+    assert!(
+        (an / fd - 1.0).abs() < 1e-5,
+        "analytic {an}, finite difference {fd}"
+    );
 }
 
 #[test]
@@ -181,14 +184,20 @@ fn exactly_one_limit_key_is_required() {
         .position(|l| l.starts_with("limit_relative_to_as_built"))
         .unwrap();
     let at = format!(":{line}:30:");
-    assert!(both.contains(&at), "expected {at} (the second key's value) in: {both}");
+    assert!(
+        both.contains(&at),
+        "expected {at} (the second key's value) in: {both}"
+    );
     let none = refused("");
     assert!(
         none.contains("constraints.z_rms") && none.contains("missing limit"),
         "{none}"
     );
     let negative = refused("limit_relative_to_as_built = -1");
-    assert!(negative.contains("ratio") && negative.contains("found -1"), "{negative}");
+    assert!(
+        negative.contains("ratio") && negative.contains("found -1"),
+        "{negative}"
+    );
     let db = refused("limit_relative_to_as_built_db = 400");
     assert!(db.contains("dB") && db.contains("found 400"), "{db}");
     let weighted = Study::from_str(
@@ -197,8 +206,8 @@ fn exactly_one_limit_key_is_required() {
             .replace("measure = \"rms\"", "measure = \"weighted_rms\"")
             .replace("LIMIT", "limit = 1"),
     )
-    .err()
-    .expect("refused")
+    .map(|_| ())
+    .expect_err("refused")
     .to_string();
     assert!(weighted.contains("constraints.z_rms.measure"), "{weighted}");
 }
@@ -209,9 +218,13 @@ fn a_relative_limit_on_a_scalar_constraint_is_refused() {
         "[objective]",
         "[[decoupled]]\nname = \"bounce\"\nbodies = [\"mass\"]\nconnectors = [\"spring\"]\n\n\
          [objective]",
-    ) + "\n[[constraints]]\nname = \"iso\"\nkind = \"isolation\"\nestimate = \"bounce\"\n\
+    )
+        + "\n[[constraints]]\nname = \"iso\"\nkind = \"isolation\"\nestimate = \"bounce\"\n\
          idle_hz = 20\nlimit_relative_to_as_built = 1.0\n";
-    let e = Study::from_str(&path(), &text).err().expect("refused").to_string();
+    let e = Study::from_str(&path(), &text)
+        .map(|_| ())
+        .expect_err("refused")
+        .to_string();
     assert!(
         e.contains("constraints.iso.limit_relative_to_as_built") && e.contains("response"),
         "{e}"
@@ -231,7 +244,9 @@ fn the_main_study_beats_the_standard_car_within_its_noise() {
     // The shipped study without its carpet, front and cross-check (the optimum is the SLP's).
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/hillman_minx_1968_shake.toml");
     let text = std::fs::read_to_string(&path).unwrap();
-    let cut = text.find("cross_checks = [\"nelder-mead\"]").expect("the method");
+    let cut = text
+        .find("cross_checks = [\"nelder-mead\"]")
+        .expect("the method");
     let s = Study::from_str(&path, &text[..cut]).unwrap_or_else(|e| panic!("{e}"));
     let problem = s.optimisation.as_ref().unwrap();
     let r = run_mounts(&s, problem, &mut Quiet).unwrap();

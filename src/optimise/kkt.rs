@@ -20,8 +20,8 @@
 //!
 //! Neighbours: the LP of [`super::sqp`], any [`SmoothProblem`].
 
-use super::smooth::SmoothProblem;
 use super::smooth::Linearisation;
+use super::smooth::SmoothProblem;
 use super::sqp::{solve_lp, Accuracy, Subproblem, MAX_PENALTY, PENALTY};
 use super::OptimiseError;
 

@@ -38,7 +38,9 @@ pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
                 let per_force = crate::model::probe::response_unit(study.units, probe);
                 let f = format!("/{}", study.units.force());
                 let unit = per_force.strip_suffix(&f).unwrap_or(&per_force);
-                unit.trim_start_matches('(').trim_end_matches(')').to_string()
+                unit.trim_start_matches('(')
+                    .trim_end_matches(')')
+                    .to_string()
             }
         }
         ConstraintKind::DampingFactor { .. } => "1".into(),

@@ -50,8 +50,7 @@ pub fn wanted(problem: &Problem) -> bool {
 
 /// A response constraint binds when it is within 10⁻⁶ of its limit with a positive multiplier.
 fn binding(best: &Evaluation, kkt: Option<&Kkt>, i: usize) -> bool {
-    best.constraints[i].normalised > -1e-6
-        && kkt.is_some_and(|k| k.constraint_multipliers[i] > 0.0)
+    best.constraints[i].normalised > -1e-6 && kkt.is_some_and(|k| k.constraint_multipliers[i] > 0.0)
 }
 
 /// Re-solve with each binding response limit relaxed by 10 %, one at a time, from `best`.
@@ -94,7 +93,11 @@ pub fn relaxations(
 /// "+12 %" or "−3.4 %" from `from` to `to`; "" when `from` is 0.
 fn change(from: f64, to: f64) -> String {
     if from == 0.0 {
-        return if to == 0.0 { "none".into() } else { "added".into() };
+        return if to == 0.0 {
+            "none".into()
+        } else {
+            "added".into()
+        };
     }
     let p = 100.0 * (to / from - 1.0);
     format!("{}{} %", if p < 0.0 { "−" } else { "+" }, sig(p.abs(), 3))
@@ -201,12 +204,15 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
             constraint_unit(r.study, &c.kind),
             if binds { "yes" } else { "no" }.into(),
             multiplier(r, i).map_or("n/a".into(), |m| {
-                format!("{} {obj_unit} per {}", sig(m, 3), constraint_unit(r.study, &c.kind))
+                format!(
+                    "{} {obj_unit} per {}",
+                    sig(m, 3),
+                    constraint_unit(r.study, &c.kind)
+                )
             }),
             match relaxed {
                 Some(Relaxed {
-                    objective: Some(o),
-                    ..
+                    objective: Some(o), ..
                 }) => format!("{} ({})", sig(*o, 4), change(best.objective.value, *o)),
                 Some(Relaxed {
                     objective: None, ..

@@ -113,7 +113,7 @@ pub(crate) struct VariableSpec {
 pub(crate) struct MeasureSpec {
     pub(crate) output: Option<Spanned<String>>,
     pub(crate) measure: Option<Spanned<MeasureKindSpec>>,
-    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    pub(crate) band_hz: Option<Spanned<crate::study::band::BandHz>>,
     #[serde(default)]
     pub(crate) normalise: Option<Spanned<String>>,
     /// For `measure = "weighted_rms"`: ISO 2631-1 weighting, `wk` (default) or `wd`.
@@ -148,7 +148,7 @@ pub(crate) struct ConstraintSpec {
     pub(crate) connectors: Vec<Spanned<String>>,
     pub(crate) output: Option<Spanned<String>>,
     pub(crate) estimate: Option<Spanned<String>>,
-    pub(crate) band_hz: Option<Spanned<[f64; 2]>>,
+    pub(crate) band_hz: Option<Spanned<crate::study::band::BandHz>>,
     pub(crate) limit: Option<Spanned<f64>>,
     /// The limit as a ratio of the as-built design's value (1.0: no worse than as built).
     pub(crate) limit_relative_to_as_built: Option<Spanned<f64>>,

@@ -723,7 +723,12 @@ pub(in crate::study) fn resolve_limits(
         })
         .collect();
     if let Some(first) = relative.first() {
-        let name = first.name.split('.').next().unwrap_or(&first.name).to_string();
+        let name = first
+            .name
+            .split('.')
+            .next()
+            .unwrap_or(&first.name)
+            .to_string();
         if let Err(e) =
             crate::optimise::evaluate::resolve_relative_limits(study.baseline(), &mut problem)
         {
@@ -731,7 +736,9 @@ pub(in crate::study) fn resolve_limits(
             return Err(loc.invalid(
                 s,
                 &format!("constraints.{name}.{field}"),
-                format!("cannot evaluate the as-built design the relative limit is taken from: {e}"),
+                format!(
+                    "cannot evaluate the as-built design the relative limit is taken from: {e}"
+                ),
             ));
         }
     }
