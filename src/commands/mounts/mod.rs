@@ -12,6 +12,7 @@
 mod optimality;
 mod plots;
 mod quantities;
+pub mod relax;
 mod render;
 pub mod run;
 pub mod verdict;

@@ -42,7 +42,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
             "**Goal not reached: {s}.** The best point found is reported below."
         ));
     }
-    if super::verdict::wanted(r.problem) {
+    if super::relax::wanted(r.problem) {
         super::verdict::section(r, &obj_unit, &mut md);
     }
     let vt = variables_table(r);
@@ -83,7 +83,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         if best.feasible() { "" } else { ", INFEASIBLE" },
         super::optimality::console_text(r, &obj_unit)
     );
-    if super::verdict::wanted(r.problem) {
+    if super::relax::wanted(r.problem) {
         out.console.push_str(&super::verdict::console(r, &obj_unit));
     }
     if let Some(i) = r.beaten_by {

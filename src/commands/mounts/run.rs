@@ -118,8 +118,8 @@ pub struct MountsRun<'a> {
     /// The summary's quantities (modes, decoupled estimates as built), for seeds.
     pub summary: BTreeMap<String, f64>,
     /// Each binding response limit relaxed 10 % and re-solved (studies posed against the
-    /// as-built car only: [`super::verdict::wanted`]).
-    pub relaxed: Vec<super::verdict::Relaxed>,
+    /// as-built car only: [`super::relax::wanted`]).
+    pub relaxed: Vec<super::relax::Relaxed>,
 }
 
 impl MountsRun<'_> {
@@ -171,9 +171,9 @@ pub fn run_mounts<'a>(
     };
     let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
     let kkt = kkt(&ev, best)?;
-    let relaxed = if super::verdict::wanted(problem) {
+    let relaxed = if super::relax::wanted(problem) {
         progress.stage("verdict: binding limits relaxed 10 %");
-        super::verdict::relaxations(&ev, best, kkt.as_ref())?
+        super::relax::relaxations(&ev, best, kkt.as_ref())?
     } else {
         Vec::new()
     };

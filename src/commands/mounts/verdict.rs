@@ -5,90 +5,17 @@
 //! car. Written for studies posed against the as-built car (a `limit_relative_to_as_built`
 //! on some constraint): the answer to "what should they be, and what does it cost".
 //!
-//! [`relaxations`] runs in the job's run stage (it re-solves); [`section`] and [`console`]
+//! The re-solves are [`super::relax`]'s, in the job's run stage; [`section`] and [`console`]
 //! only format the [`MountsRun`].
 
-use crate::optimise::evaluate::{Evaluation, Evaluator};
-use crate::optimise::kkt::{Bound, Kkt};
-use crate::optimise::problem::{ConstraintKind, LimitBasis, Problem};
-use crate::optimise::solver::{NoProgress, Solver};
-use crate::optimise::sqp::Slp;
-use crate::optimise::DesignSpace;
+use crate::optimise::kkt::Bound;
+use crate::optimise::problem::{ConstraintKind, LimitBasis};
 use crate::report::markdown::Markdown;
 use crate::report::table::{sig, Table};
 
-use super::super::JobError;
 use super::optimality::{constraint_unit, multiplier};
+use super::relax::{binding, Relaxed, RELAXATION};
 use super::run::MountsRun;
-
-/// How much a binding limit is relaxed to see what it buys.
-pub const RELAXATION: f64 = 0.10;
-
-/// A constraint's limit relaxed by [`RELAXATION`] and the problem re-solved from the optimum.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Relaxed {
-    /// Index of the constraint.
-    pub constraint: usize,
-    /// The relaxed limit, in the constraint's units.
-    pub limit: f64,
-    /// The re-solved objective (`None` when no feasible design was found).
-    pub objective: Option<f64>,
-}
-
-/// True when the study poses its problem against the as-built car.
-pub fn wanted(problem: &Problem) -> bool {
-    problem.constraints.iter().any(|c| {
-        matches!(
-            c.kind,
-            ConstraintKind::Response {
-                basis: LimitBasis::RelativeToAsBuilt { .. },
-                ..
-            }
-        )
-    })
-}
-
-/// A response constraint binds when it is within 10⁻⁶ of its limit with a positive multiplier.
-fn binding(best: &Evaluation, kkt: Option<&Kkt>, i: usize) -> bool {
-    best.constraints[i].normalised > -1e-6 && kkt.is_some_and(|k| k.constraint_multipliers[i] > 0.0)
-}
-
-/// Re-solve with each binding response limit relaxed by 10 %, one at a time, from `best`.
-pub fn relaxations(
-    ev: &Evaluator,
-    best: &Evaluation,
-    kkt: Option<&Kkt>,
-) -> Result<Vec<Relaxed>, JobError> {
-    let problem = ev.space.problem;
-    let mut out = Vec::new();
-    for i in 0..problem.constraints.len() {
-        if !binding(best, kkt, i) {
-            continue;
-        }
-        let mut relaxed = problem.clone();
-        let ConstraintKind::Response { limit, .. } = &mut relaxed.constraints[i].kind else {
-            continue;
-        };
-        *limit *= 1.0 + RELAXATION;
-        let new_limit = *limit;
-        let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, &relaxed));
-        let slp = Slp {
-            tolerance: problem.method.tolerance,
-            max_iterations: problem.method.max_iterations,
-        };
-        let start = ev2.evaluate(&best.x)?;
-        let outcome = slp.minimise(&ev2, &start, &mut NoProgress)?;
-        let found = &outcome.best;
-        out.push(Relaxed {
-            constraint: i,
-            limit: new_limit,
-            objective: found
-                .feasible()
-                .then(|| found.objective.value.min(best.objective.value)),
-        });
-    }
-    Ok(out)
-}
 
 /// "+12 %" or "−3.4 %" from `from` to `to`; "" when `from` is 0.
 fn change(from: f64, to: f64) -> String {
