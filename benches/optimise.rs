@@ -17,6 +17,10 @@
 //!   scattered parameters (16 corners + inner search per design), multi-start SLP from the
 //!   main job's 16 starts; no Monte Carlo.
 //! * `robust/monte_carlo_10000`: one 10 000-sample Monte Carlo check at the start point.
+//! * `optimise/main_job_shake`: `mounts` end to end on the README's main study
+//!   (`studies/hillman_minx_1968_shake.toml`: six variables, three load cases — tyre force,
+//!   the engine's second order, the road — relative limits resolved at load, 16 starts, the
+//!   verdict's relaxed re-solves, its exact front and carpets).
 //!
 //! `benches/compare_optimise.sh` runs this, the binary and the scipy version side by side.
 
@@ -78,6 +82,11 @@ fn benches(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.bench_function("main_job_six_dof", |b| {
         b.iter(|| shake::commands::mounts(black_box(&six_dof)).expect("the main job runs"))
+    });
+    let shake_study = study("hillman_minx_1968_shake.toml");
+    g.measurement_time(Duration::from_secs(20));
+    g.bench_function("main_job_shake", |b| {
+        b.iter(|| shake::commands::mounts(black_box(&shake_study)).expect("the main job runs"))
     });
     g.finish();
 }

@@ -16,9 +16,11 @@
 //! iteration.
 //!
 //! Termination ([`Termination`]): converged when the predicted reduction or the trust radius
-//! falls below the tolerance; stalled when the radius collapses while clarabel returns no
-//! solution (a status other than solved, counted apart from rejected steps); subproblem
-//! failed, ending the run at once, when clarabel's settings or solver cannot be built.
+//! falls below the tolerance — at an infeasible design only once the penalty ρ has been
+//! raised tenfold up to [`MAX_PENALTY`]; stalled when the radius collapses while clarabel
+//! returns no solution (a status other than solved, counted apart from rejected steps);
+//! subproblem failed, ending the run at once, when clarabel's settings or solver cannot be
+//! built.
 //!
 //! Neighbours: the problem is any [`SmoothProblem`] (the FRF one in [`super::frf_problem`]);
 //! the merit is shared with [`super::derivative_free`].
@@ -35,10 +37,18 @@ use super::OptimiseError;
 /// Penalty weight on normalised constraint violation in the merit function and the LP.
 pub const PENALTY: f64 = 10.0;
 
+/// Largest penalty weight the SLP escalates to when it stops outside the feasible set.
+pub const MAX_PENALTY: f64 = 1e4;
+
 /// Exact-penalty merit of a design, with the objective scaled by `f0`.
 pub fn merit<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64) -> f64 {
+    merit_with(problem, d, f0, PENALTY)
+}
+
+/// [`merit`] with penalty weight `rho`.
+fn merit_with<P: SmoothProblem>(problem: &P, d: &P::Design, f0: f64, rho: f64) -> f64 {
     problem.objective(d) / f0
-        + PENALTY
+        + rho
             * problem
                 .constraints(d)
                 .iter()
@@ -84,8 +94,9 @@ pub(crate) fn solve_lp(
     f0: f64,
     delta: f64,
     accuracy: Accuracy,
+    penalty: f64,
 ) -> Subproblem {
-    solve_qp(lin, u, f0, delta, accuracy, None)
+    solve_qp(lin, u, f0, delta, accuracy, penalty, None)
 }
 
 /// The LP of the module docs plus ½ duᵀ B du in its objective when `curvature` gives B
@@ -96,6 +107,7 @@ fn solve_qp(
     f0: f64,
     delta: f64,
     accuracy: Accuracy,
+    penalty: f64,
     curvature: Option<&[f64]>,
 ) -> Subproblem {
     let n = u.len();
@@ -148,7 +160,7 @@ fn solve_qp(
     let mut q = vec![0.0; nz];
     q[n] = 1.0;
     for qi in q.iter_mut().skip(n + 1) {
-        *qi = PENALTY;
+        *qi = penalty;
     }
     let p = match curvature {
         // Clarabel takes P's upper triangle.
@@ -229,7 +241,8 @@ fn solve_program(
         status => return Subproblem::Unsolved(status),
     }
     let z = &solver.solution.x;
-    let model_merit = z[n] + PENALTY * z[n + 1..].iter().map(|s| s.max(0.0)).sum::<f64>();
+    let penalty = q.get(n + 1).copied().unwrap_or(PENALTY);
+    let model_merit = z[n] + penalty * z[n + 1..].iter().map(|s| s.max(0.0)).sum::<f64>();
     Subproblem::Solved(Lp {
         du: z[..n].to_vec(),
         model_merit,
@@ -303,6 +316,19 @@ impl<P: SmoothProblem> Solver<P> for QuasiNewtonSlp {
             progress,
         )
     }
+}
+
+/// The SLP would stop at `e`: when `e` is infeasible and the penalty can still grow, weigh
+/// violation ten times more and reopen the trust region (true: go on). A merit minimum
+/// outside the feasible set means ρ is below the multipliers there (the l1 penalty is exact
+/// only for ρ above them); feasible runs never come here, so they are unchanged.
+fn escalate<P: SmoothProblem>(problem: &P, e: &P::Design, rho: &mut f64, delta: &mut f64) -> bool {
+    if problem.feasible(e) || *rho >= MAX_PENALTY {
+        return false;
+    }
+    *rho *= 10.0;
+    *delta = delta.max(0.05);
+    true
 }
 
 /// Run the SLP from the evaluated design `start` (counted as the first evaluation).
@@ -400,6 +426,7 @@ fn run<P: SmoothProblem>(
     let n = u.len();
     let f0 = problem.objective(&e).abs().max(f64::MIN_POSITIVE);
     let mut delta: f64 = 0.25;
+    let mut rho = PENALTY;
     let mut evaluations = 1;
     let mut history = vec![(0, problem.objective(&e), problem.violation(&e), delta)];
     let mut termination = Termination::IterationLimit;
@@ -429,7 +456,7 @@ fn run<P: SmoothProblem>(
             }
         }
         let b = (curvature && hessian_started).then_some(hessian.as_slice());
-        let lp = match solve_qp(&here_lin, &u, f0, delta, Accuracy::Step, b) {
+        let lp = match solve_qp(&here_lin, &u, f0, delta, Accuracy::Step, rho, b) {
             Subproblem::Solved(lp) => lp,
             Subproblem::Failed(message) => {
                 termination = Termination::SubproblemFailed { message };
@@ -450,8 +477,13 @@ fn run<P: SmoothProblem>(
                 continue;
             }
         };
-        let here = merit(problem, &e, f0);
+        let here = merit_with(problem, &e, f0, rho);
         let predicted = here - lp.model_merit;
+        if predicted <= 1e-3 * tolerance && escalate(problem, &e, &mut rho, &mut delta) {
+            // `e` has not moved: its linearisation does not depend on ρ.
+            lin = Some(here_lin);
+            continue;
+        }
         if predicted <= 1e-3 * tolerance {
             termination = Termination::Converged {
                 criterion: Criterion::PredictedReduction,
@@ -465,7 +497,7 @@ fn run<P: SmoothProblem>(
             .collect();
         let en = problem.evaluate_unit(&un)?;
         evaluations += 1;
-        let actual = here - merit(problem, &en, f0);
+        let actual = here - merit_with(problem, &en, f0, rho);
         let step = lp.du.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
         if actual >= 0.1 * predicted {
             if curvature {
@@ -482,6 +514,9 @@ fn run<P: SmoothProblem>(
             lin = Some(here_lin);
         }
         history.push((it, problem.objective(&e), problem.violation(&e), delta));
+        if delta < tolerance && escalate(problem, &e, &mut rho, &mut delta) {
+            continue;
+        }
         if delta < tolerance {
             termination = Termination::Converged {
                 criterion: Criterion::TrustRadius,

@@ -100,7 +100,7 @@ impl Validator<'_> {
             None => None,
         };
         self.restrained(&network)?;
-        Ok(Study {
+        let mut study = Study {
             path: self.loc.path.to_path_buf(),
             name: self.file.study.name.clone(),
             description: self.file.study.description.clone(),
@@ -123,7 +123,9 @@ impl Validator<'_> {
             rigid_counterpart: self.rigid_counterpart()?,
             as_built_label: self.as_built_label()?,
             simulation,
-        })
+        };
+        super::optimisation::resolve_limits(self.loc, &self.file.constraints, &mut study)?;
+        Ok(study)
     }
 
     fn grid(&self) -> Result<FrequencyGrid> {

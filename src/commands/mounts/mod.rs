@@ -14,9 +14,11 @@ mod front;
 mod optimality;
 mod plots;
 mod quantities;
+pub mod relax;
 mod render;
 pub mod robust;
 pub mod run;
+pub mod verdict;
 mod views;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

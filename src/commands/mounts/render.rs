@@ -42,6 +42,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
             "**Goal not reached: {s}.** The best point found is reported below."
         ));
     }
+    if super::relax::wanted(r.problem) {
+        super::verdict::section(r, &obj_unit, &mut md);
+    }
     let vt = variables_table(r);
     md.heading("Design variables").table(&vt);
     objective_section(r, &obj_unit, &mut md);
@@ -90,6 +93,9 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     ) + &robust_console;
     if let Some(f) = &r.pareto {
         out.console.push_str(&super::views::front_console(f));
+    }
+    if super::relax::wanted(r.problem) {
+        out.console.push_str(&super::verdict::console(r, &obj_unit));
     }
     if let Some(i) = r.beaten_by {
         out.warnings.push(super::optimality::beaten_text(r, i));

@@ -81,6 +81,9 @@ pub struct MountsRun<'a> {
     pub summary: BTreeMap<String, f64>,
     /// The robust optimum and its Monte Carlo check, when the study has `[robust]`.
     pub robust: Option<super::robust::RobustRun>,
+    /// Each binding response limit relaxed 10 % and re-solved (studies posed against the
+    /// as-built car only: [`super::relax::wanted`]).
+    pub relaxed: Vec<super::relax::Relaxed>,
 }
 
 impl MountsRun<'_> {
@@ -132,6 +135,12 @@ pub fn run_mounts<'a>(
     };
     let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
     let kkt = kkt(&ev, best)?;
+    let relaxed = if super::relax::wanted(problem) {
+        progress.stage("verdict: binding limits relaxed 10 %");
+        super::relax::relaxations(&ev, best, kkt.as_ref())?
+    } else {
+        Vec::new()
+    };
     if !problem.carpets.is_empty() {
         progress.stage("carpets");
     }
@@ -186,6 +195,7 @@ pub fn run_mounts<'a>(
         den_hartog,
         summary: super::super::quantities(study)?.values,
         robust,
+        relaxed,
         main,
     })
 }

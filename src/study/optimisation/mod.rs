@@ -28,6 +28,7 @@ pub(crate) use schema::{
     CarpetSpec, ConstraintSpec, DenHartogSpec, DerivedSpec, MethodSpec, ObjectiveSpec, ParetoSpec,
     RawOptimisation, VariableSpec,
 };
+pub(in crate::study) use validate::resolve_limits;
 
 /// The study's optimisation problem (the name the study layer has always used).
 pub type Optimisation = Problem;
