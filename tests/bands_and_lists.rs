@@ -44,8 +44,8 @@ fn a_band_of_three_numbers_in_an_inline_table_is_refused() {
     let base = std::fs::read_to_string("studies/hillman_minx_1968.toml").unwrap();
     let text = replaced_once(
         &base,
-        "comfort = { output = \"body_z\", band_hz = [0.5, 20] }",
-        "comfort = { output = \"body_z\", band_hz = [0.5, 20, 30] }",
+        "first = { name = \"comfort\", output = \"body_z\", band_hz = [0.5, 20] }",
+        "first = { name = \"comfort\", output = \"body_z\", band_hz = [0.5, 20, 30] }",
     );
     let study = write(&dir, &text);
     let out = dir.join("out");

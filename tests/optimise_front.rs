@@ -164,7 +164,7 @@ fn the_shake_noise_front_is_exact() {
 fn measures_that_do_not_conflict_say_so() {
     let text = replaced_once(
         &shipped(),
-        "second = { name = \"noise\", output = \"engine_force_into_body\", load_case = \"engine_secondary\" }",
+        "second = { name = \"noise\", output = \"force_into_body\", load_case = \"engine_secondary\" }",
         "second = { name = \"shake_again\", output = \"body_z\", band_hz = [10, 20] }",
     );
     let dir = scratch_dir("front_no_conflict");
@@ -188,22 +188,33 @@ fn measures_that_do_not_conflict_say_so() {
 #[test]
 fn bad_carpets_and_fronts_are_refused() {
     let base = shipped();
-    let carpet = "[[carpet]]                       # the objective over the two strongest variables (41 × 41)\nx = \"mount_stiffness_scale\"\ny = \"hydraulic_front\"\n";
+    let carpet = "[[carpet]]                       # the objective over the front mounts: stiffness × damping (41 × 41)\nx = \"mount_stiffness_front\"\ny = \"hydraulic_front\"\n";
     let cases: Vec<(&str, String, Vec<&str>)> = vec![
         (
             "one variable twice",
-            replaced_once(&base, carpet, &carpet.replace("y = \"hydraulic_front\"", "y = \"mount_stiffness_scale\"")),
+            replaced_once(
+                &base,
+                carpet,
+                &carpet.replace("y = \"hydraulic_front\"", "y = \"mount_stiffness_front\""),
+            ),
             vec!["carpet[0].y", "on both axes"],
         ),
         (
             "unknown variable",
-            replaced_once(&base, carpet, &carpet.replace("y = \"hydraulic_front\"", "y = \"front_damping\"")),
+            replaced_once(
+                &base,
+                carpet,
+                &carpet.replace("y = \"hydraulic_front\"", "y = \"front_damping\""),
+            ),
             vec!["carpet[0].y", "unknown variable `front_damping`"],
         ),
         (
             "resolution too fine",
             replaced_once(&base, carpet, &format!("{carpet}resolution = 500\n")),
-            vec!["carpet[0].resolution", "expected 3 to 201 points per axis, found 500"],
+            vec![
+                "carpet[0].resolution",
+                "expected 3 to 201 points per axis, found 500",
+            ],
         ),
         (
             "resolution too coarse",
@@ -227,17 +238,24 @@ fn bad_carpets_and_fronts_are_refused() {
         ),
         (
             "a measure named like a variable",
-            replaced_once(&base, "name = \"noise\"", "name = \"hydraulic_rear\""),
+            replaced_once(
+                &base,
+                "second = { name = \"noise\"",
+                "second = { name = \"hydraulic_rear\"",
+            ),
             vec!["pareto.second.name", "already a variable's"],
         ),
         (
             "an unknown load case",
             replaced_once(
                 &base,
-                "name = \"noise\", output = \"engine_force_into_body\", load_case = \"engine_secondary\"",
-                "name = \"noise\", output = \"engine_force_into_body\", load_case = \"engine_tertiary\"",
+                "name = \"noise\", output = \"force_into_body\", load_case = \"engine_secondary\"",
+                "name = \"noise\", output = \"force_into_body\", load_case = \"engine_tertiary\"",
             ),
-            vec!["pareto.second.load_case", "unknown load case `engine_tertiary`"],
+            vec![
+                "pareto.second.load_case",
+                "unknown load case `engine_tertiary`",
+            ],
         ),
     ];
     for (what, text, fragments) in cases {

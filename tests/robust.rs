@@ -461,8 +461,8 @@ fn a_parameter_on_a_quantity_a_variable_sets_is_refused() {
 fn shipped_robust_csv(threads: usize) -> String {
     let text = edited(&[
         ("cross_checks = [\"nelder-mead\"]", "starts = 2"),
-        ("[carpet]\nx = \"mount_stiffness_scale\"\ny = \"hydraulic_front\"\nresolution = 25\n", ""),
-        ("[pareto]\ncomfort = { output = \"body_z\", band_hz = [0.5, 20] }\nsafety = { output = \"front_wheel_travel\", band_hz = [0.5, 20] }\npoints = 5\n", ""),
+        ("[[carpet]]                       # the objective over the two strongest variables (41 × 41)\nx = \"mount_stiffness_scale\"\ny = \"hydraulic_front\"\n", ""),
+        ("[pareto]                         # comfort against safety: the exact front\npoints = 25\nfirst = { name = \"comfort\", output = \"body_z\", band_hz = [0.5, 20] }\nsecond = { name = \"safety\", output = \"front_wheel_travel\", band_hz = [0.5, 20] }\n", ""),
     ]);
     let (study, out) = scratch_study(&format!("shipped_{threads}"), &text);
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_optimise"))

@@ -10,7 +10,7 @@ use crate::analysis::frf::{FrfEngine, LoadShape};
 use crate::analysis::peaks::{refined_peaks, Peak};
 // `mounts` still imports it from here; the function lives in `model`.
 use crate::model::response_unit;
-use crate::model::{response_unit_under, LoadPoint};
+use crate::model::response_unit_under;
 use crate::report::svg::{render_decorated, Decorations, LinePlot, Marker, Series, VerticalLine};
 use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
@@ -255,14 +255,8 @@ fn output_plot(
     let mut units: Vec<String> = results.iter().map(|r| unit_of(study, r, o)).collect();
     units.dedup();
     let y_label = if units.len() == 1 {
-        let all_forces = results.iter().all(|r| {
-            study
-                .load_cases
-                .iter()
-                .any(|c| c.name == r.load_case && matches!(c.point, LoadPoint::Force(_)))
-        });
-        let per = if all_forces { "force" } else { "load" };
-        format!("|{}| per unit {per}, {}", probe.name, units[0])
+        // The unit says per what: (in/s²)/lbf, lbf/lbf, (in/s²)/in for a road.
+        format!("|{}|, {}", probe.name, units[0])
     } else {
         // Each unit once, with the load cases it belongs to.
         let mut each: Vec<(String, Vec<String>)> = Vec::new();
@@ -278,7 +272,7 @@ fn output_plot(
             .iter()
             .map(|(u, names)| format!("{u} ({})", names.join(", ")))
             .collect();
-        format!("|{}| per unit load, {}", probe.name, parts.join("; "))
+        format!("|{}|, {}", probe.name, parts.join("; "))
     };
     let decorations = Decorations {
         phase: Some(&phase),

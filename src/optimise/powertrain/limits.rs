@@ -6,7 +6,7 @@
 //!
 //! Normalised values: an upper limit L of a value v is g = v/L − 1, a lower limit
 //! g = 1 − v/L (the band's lower edge keeps its f_low/f − 1, the same to first order at the
-//! edge). Gradients come from [`super::powertrain_sensitivity`]: frequencies dλ = φᵀ∂Kφ, static
+//! edge). Gradients come from [`super::sensitivity`]: frequencies dλ = φᵀ∂Kφ, static
 //! deflections dq = −K⁻¹∂K q, a mount's deflection d = T q and force F = k d with
 //! dd = ∂T q + T dq, dF = ∂k d + k dd, and d|v| = v·dv/|v|. `tests/powertrain_limits.rs`
 //! checks each against central differences.
@@ -15,8 +15,8 @@
 
 use nalgebra::Vector3;
 
-use super::powertrain::{LayoutDesign, LayoutProblem};
-use super::powertrain_sensitivity::Sensitivities;
+use super::sensitivity::Sensitivities;
+use super::{LayoutDesign, LayoutProblem};
 
 /// What a constraint's value measures (for its unit).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -10,11 +10,11 @@
 //! differentiated through ψ = Gᵀφ; each static deflection through dq = −K⁻¹ ∂K q.
 //!
 //! Neighbours: the problem of [`super::powertrain`]; read by its linearisation and by
-//! [`super::powertrain_limits`].
+//! [`super::limits`].
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::powertrain::{frame_matrix, Knob, LayoutDesign, LayoutProblem};
+use super::{frame_matrix, Knob, LayoutDesign, LayoutProblem};
 use crate::model::spatial::{MountEnd, SpatialSystem};
 
 /// One variable's effect on one mount: (mount index, ∂k_m global 3 × 3, ∂T_m 3 × n).

@@ -21,13 +21,16 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::kkt::{kkt, Kkt};
 use super::multistart::{multistart, StartKind};
-pub use super::powertrain_limits::{LayoutLimits, LimitInfo, Quantity};
-pub use super::powertrain_sensitivity::Sensitivities;
+pub mod limits;
+pub mod sensitivity;
+
 use super::smooth::{Linearisation, SmoothProblem};
 use super::solver::Solver;
 use super::OptimiseError;
 use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialSystem};
+pub use limits::{LayoutLimits, LimitInfo, Quantity};
+pub use sensitivity::Sensitivities;
 
 /// What a layout variable sets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
