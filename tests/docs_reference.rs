@@ -6,11 +6,14 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-/// The files that hold the serde structs of every study kind and the linearisation plan.
-const SCHEMA_FILES: [&str; 6] = [
+/// The files that hold the serde structs of every study kind (`[robust]` included) and the
+/// linearisation plan.
+const SCHEMA_FILES: [&str; 8] = [
     "study/schema.rs",
     "study/schema_shake.rs",
     "study/optimisation/schema.rs",
+    "study/optimisation/robust.rs",
+    "study/powertrain/robust.rs",
     "study/simulation.rs",
     "study/powertrain/schema.rs",
     "commands/linearise/plan.rs",
