@@ -8,6 +8,7 @@ mod measure;
 pub(crate) mod robust;
 pub(crate) mod schema;
 mod validate;
+mod validate_constraints;
 mod validate_views;
 
 use std::ops::Range;
