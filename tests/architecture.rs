@@ -163,7 +163,8 @@ fn load(src: &Path) -> Vec<Source> {
                 .unwrap()
                 .to_string_lossy()
                 .replace('\\', "/");
-            if rel == "main.rs" {
+            // The binary (main.rs and its command-line module) stands above every layer.
+            if rel == "main.rs" || rel == "cli.rs" {
                 continue;
             }
             let text = std::fs::read_to_string(&path).unwrap();
