@@ -183,26 +183,7 @@ pub fn parse_columns(
         })?;
         let row = file_line(rec.position());
         for (k, &p) in positions.iter().enumerate() {
-            let bad = |message: String| RecordError::Bad {
-                path: path.to_path_buf(),
-                row,
-                column: p + 1,
-                name: names[k].to_string(),
-                message,
-            };
-            let cell = rec.get(p).unwrap_or("");
-            let v: f64 = cell
-                .parse()
-                .map_err(|_| bad(format!("expected a number, found `{cell}`")))?;
-            if !v.is_finite() {
-                return Err(bad(format!("expected a finite number, found `{cell}`")));
-            }
-            if v.abs() > MAX_MAGNITUDE {
-                return Err(bad(format!(
-                    "out of range: expected a magnitude up to {MAX_MAGNITUDE:e}, found `{cell}`"
-                )));
-            }
-            values[k].push(v);
+            values[k].push(cell_value(path, &rec, row, p, names[k])?);
         }
         if lines.len() == MAX_ROWS {
             return Err(shape(
@@ -229,6 +210,37 @@ pub fn parse_columns(
         lines,
         header_line: header_row,
     })
+}
+
+/// The number in field `p` of record `rec` (file row `row`, column `name`): finite and no
+/// larger than [`MAX_MAGNITUDE`].
+fn cell_value(
+    path: &Path,
+    rec: &csv::StringRecord,
+    row: usize,
+    p: usize,
+    name: &str,
+) -> Result<f64, RecordError> {
+    let bad = |message: String| RecordError::Bad {
+        path: path.to_path_buf(),
+        row,
+        column: p + 1,
+        name: name.to_string(),
+        message,
+    };
+    let cell = rec.get(p).unwrap_or("");
+    let v: f64 = cell
+        .parse()
+        .map_err(|_| bad(format!("expected a number, found `{cell}`")))?;
+    if !v.is_finite() {
+        return Err(bad(format!("expected a finite number, found `{cell}`")));
+    }
+    if v.abs() > MAX_MAGNITUDE {
+        return Err(bad(format!(
+            "out of range: expected a magnitude up to {MAX_MAGNITUDE:e}, found `{cell}`"
+        )));
+    }
+    Ok(v)
 }
 
 /// What the csv reader found wrong, without its own record and line numbers: those count the
