@@ -388,6 +388,66 @@ fn legend(svg: &mut String, p: &CarpetPlot, edges: &[f64]) {
     text(svg, (x + 28.0, y + 92.0), 11, "start", "as built");
 }
 
+/// The filled bands between `edges` and the labelled contour lines at `levels`.
+fn contour_bands(svg: &mut String, fr: &Frame, field: &Field, edges: &[f64], levels: &[f64]) {
+    let bands = edges.len() - 1;
+    for b in 0..bands {
+        let (a, z) = (
+            if b == 0 { f64::NEG_INFINITY } else { edges[b] },
+            if b == bands - 1 {
+                f64::INFINITY
+            } else {
+                edges[b + 1]
+            },
+        );
+        fill_region(
+            svg,
+            fr,
+            field,
+            a,
+            z,
+            &band_colour(b as f64 / (bands - 1).max(1) as f64),
+        );
+    }
+    for level in levels {
+        for line in iso_lines(field, *level) {
+            polyline(
+                svg,
+                fr,
+                &line,
+                r#"stroke="black" stroke-width="0.7" stroke-opacity="0.75""#,
+            );
+            if line.len() >= 8 {
+                let at = fr.grid(line[line.len() / 2]);
+                text(svg, (at.0, at.1 + 4.0), 10, "middle", &sig(*level, 3));
+            }
+        }
+    }
+}
+
+/// The infeasible area (any constraint's normalised value above 0) hatched, then each
+/// limit's line with its arrow.
+fn hatched_limits(svg: &mut String, fr: &Frame, p: &CarpetPlot) {
+    let n = p.resolution;
+    let worst: Vec<f64> = (0..n * n)
+        .map(|k| {
+            p.limits
+                .iter()
+                .map(|l| l.normalised[k])
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
+    let wf = Field {
+        nx: n,
+        ny: n,
+        values: &worst,
+    };
+    fill_region(svg, fr, &wf, 0.0, f64::INFINITY, "url(#hatch)");
+    for limit in p.limits {
+        limit_lines(svg, fr, limit);
+    }
+}
+
 /// Render to an SVG string.
 pub fn render_carpet(p: &CarpetPlot) -> Result<String, PlotError> {
     let n = p.resolution;
@@ -428,57 +488,9 @@ pub fn render_carpet(p: &CarpetPlot) -> Result<String, PlotError> {
         svg,
         r##"<rect x="{LEFT}" y="{TOP}" width="{SIZE}" height="{SIZE}" fill="#bebebe"/>"##
     );
-    let bands = edges.len() - 1;
-    for b in 0..bands {
-        let (a, z) = (
-            if b == 0 { f64::NEG_INFINITY } else { edges[b] },
-            if b == bands - 1 {
-                f64::INFINITY
-            } else {
-                edges[b + 1]
-            },
-        );
-        fill_region(
-            &mut svg,
-            &fr,
-            &field,
-            a,
-            z,
-            &band_colour(b as f64 / (bands - 1).max(1) as f64),
-        );
-    }
-    for level in &levels {
-        for line in iso_lines(&field, *level) {
-            polyline(
-                &mut svg,
-                &fr,
-                &line,
-                r#"stroke="black" stroke-width="0.7" stroke-opacity="0.75""#,
-            );
-            if line.len() >= 8 {
-                let at = fr.grid(line[line.len() / 2]);
-                text(&mut svg, (at.0, at.1 + 4.0), 10, "middle", &sig(*level, 3));
-            }
-        }
-    }
+    contour_bands(&mut svg, &fr, &field, &edges, &levels);
     if !p.limits.is_empty() {
-        let worst: Vec<f64> = (0..n * n)
-            .map(|k| {
-                p.limits
-                    .iter()
-                    .map(|l| l.normalised[k])
-                    .fold(f64::NEG_INFINITY, f64::max)
-            })
-            .collect();
-        let wf = Field {
-            nx: n,
-            ny: n,
-            values: &worst,
-        };
-        fill_region(&mut svg, &fr, &wf, 0.0, f64::INFINITY, "url(#hatch)");
-        for limit in p.limits {
-            limit_lines(&mut svg, &fr, limit);
-        }
+        hatched_limits(&mut svg, &fr, p);
     }
     for (u, v, label) in p.markers {
         let (x, y) = fr.px(*u, *v);
