@@ -133,19 +133,14 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         "multiplier",
         "multiplier_unit",
     ]);
-    let blank = || vec![String::new(); 3];
-    let row = |t: &mut Table, mut cells: Vec<String>, extra: Vec<String>| {
-        cells.extend(extra);
-        t.push(cells);
-    };
     for (i, (v, x)) in r.problem.variables.iter().zip(&best.x).enumerate() {
-        row(
+        push_row(
             &mut t,
             vec![v.name.clone(), num(*x), v.unit.clone()],
             super::optimality::variable_columns(r, i),
         );
     }
-    row(
+    push_row(
         &mut t,
         vec![
             "objective".into(),
@@ -154,7 +149,7 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         ],
         blank(),
     );
-    row(
+    push_row(
         &mut t,
         vec![
             "objective_frequency_hz".into(),
@@ -163,6 +158,25 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         ],
         blank(),
     );
+    constraint_rows(r, obj_unit, &mut t);
+    estimate_and_status_rows(r, obj_unit, &mut t);
+    t
+}
+
+/// optimum.csv's empty at_bound, multiplier and multiplier_unit cells.
+fn blank() -> Vec<String> {
+    vec![String::new(); 3]
+}
+
+/// A row of optimum.csv: name, value, unit, then the added columns.
+fn push_row(t: &mut Table, mut cells: Vec<String>, extra: Vec<String>) {
+    cells.extend(extra);
+    t.push(cells);
+}
+
+/// optimum.csv's rows of each constraint: its value (with multiplier) and its margin.
+fn constraint_rows(r: &MountsRun, obj_unit: &str, t: &mut Table) {
+    let best = r.best();
     for (i, (c, v)) in r
         .problem
         .constraints
@@ -171,20 +185,26 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         .enumerate()
     {
         let unit = constraint_unit(r.study, &c.kind);
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![c.name.clone(), num(v.value), unit.clone()],
             super::optimality::constraint_columns(r, obj_unit, i),
         );
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![format!("{}.margin", c.name), num(v.margin), unit],
             blank(),
         );
     }
+}
+
+/// optimum.csv's rows of the decoupled estimates, feasibility, convergence, KKT residual and
+/// the multi-start's basin count.
+fn estimate_and_status_rows(r: &MountsRun, obj_unit: &str, t: &mut Table) {
+    let best = r.best();
     for d in &r.estimates {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 format!("{}.damping_factor", d.name),
                 num(d.damping_factor),
@@ -192,8 +212,8 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             ],
             blank(),
         );
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 format!("{}.frequency_hz", d.name),
                 num(d.frequency_hz),
@@ -202,13 +222,13 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             blank(),
         );
     }
-    row(
-        &mut t,
+    push_row(
+        t,
         vec!["feasible".into(), bool_cell(best.feasible()), "bool".into()],
         blank(),
     );
-    row(
-        &mut t,
+    push_row(
+        t,
         vec![
             "converged".into(),
             bool_cell(r.best_run().outcome.converged()),
@@ -217,15 +237,15 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         blank(),
     );
     if let Some(k) = &r.kkt {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec!["kkt_residual".into(), num(k.residual), obj_unit.to_string()],
             blank(),
         );
     }
     if let Some(ms) = &r.multistart {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 "starts_in_best_basin".into(),
                 ms.in_best_basin.to_string(),
@@ -234,7 +254,6 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             blank(),
         );
     }
-    t
 }
 
 fn history_csv(r: &MountsRun) -> Table {
