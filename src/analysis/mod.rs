@@ -18,6 +18,7 @@ pub mod modes;
 pub mod peaks;
 pub mod powertrain;
 pub mod road;
+pub mod sag;
 pub mod shake;
 pub mod spectra;
 pub mod transient;

@@ -113,9 +113,70 @@ pub fn sig(x: f64, sig: usize) -> String {
     }
 }
 
+/// [`sig`] to 4 figures without trailing zeros, for a number written in a label (124, not
+/// 124.0; 0.25, not 0.2500).
+pub fn plain(x: f64) -> String {
+    let s = sig(x, 4);
+    if s.contains('.') && !s.contains('e') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// True for a dimensionless unit as a study writes it: "1" (SI's unit one), "" or a dash.
+pub fn dimensionless(unit: &str) -> bool {
+    matches!(unit.trim(), "" | "1" | "-" | "—")
+}
+
+/// A unit for a table's unit cell: "—" for a dimensionless quantity (never a bare "1").
+pub fn unit_cell(unit: &str) -> String {
+    if dimensionless(unit) {
+        "—".into()
+    } else {
+        unit.strip_prefix("1 ").unwrap_or(unit).to_string()
+    }
+}
+
+/// A unit to follow a number in a sentence: " lbf/in", or nothing for a dimensionless one
+/// ("0.3461", not "0.3461 1").
+pub fn unit_after(unit: &str) -> String {
+    if dimensionless(unit) {
+        String::new()
+    } else {
+        format!(" {}", unit.strip_prefix("1 ").unwrap_or(unit))
+    }
+}
+
+/// "name (unit)" for an axis or a table's row label; just the name when dimensionless.
+pub fn labelled(name: &str, unit: &str) -> String {
+    if dimensionless(unit) {
+        name.to_string()
+    } else {
+        format!("{name} ({})", unit.strip_prefix("1 ").unwrap_or(unit))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_dimensionless_unit_is_a_dash_in_tables_and_nothing_in_sentences() {
+        assert_eq!(plain(124.0), "124");
+        assert_eq!(plain(166.6667), "166.7");
+        assert_eq!(unit_cell("1"), "—");
+        assert_eq!(unit_cell(""), "—");
+        assert_eq!(unit_cell("lbf/in"), "lbf/in");
+        assert_eq!(unit_cell("1 (× static)"), "(× static)");
+        assert_eq!(format!("0.3461{}", unit_after("1")), "0.3461");
+        assert_eq!(format!("887.7{}", unit_after("lbf/in")), "887.7 lbf/in");
+        assert_eq!(
+            labelled("suspension_damping_factor", "1"),
+            "suspension_damping_factor"
+        );
+        assert_eq!(labelled("noise", "lbf"), "noise (lbf)");
+    }
 
     #[test]
     fn sig_figures() {

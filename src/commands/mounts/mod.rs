@@ -18,6 +18,7 @@ pub mod relax;
 mod render;
 pub mod robust;
 pub mod run;
+mod sag;
 pub mod verdict;
 mod views;
 

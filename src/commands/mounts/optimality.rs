@@ -8,7 +8,7 @@ use crate::optimise::evaluate::ConstraintValue;
 use crate::optimise::kkt::Bound;
 use crate::optimise::problem::ConstraintKind;
 use crate::report::markdown::Markdown;
-use crate::report::table::{num, sig, Table};
+use crate::report::table::{dimensionless, num, sig, unit_cell, Table};
 use crate::study::Study;
 
 use super::run::MountsRun;
@@ -31,21 +31,29 @@ pub fn constraint_unit(study: &Study, kind: &ConstraintKind) -> String {
                     format!("{}/{}", study.units.force(), study.units.length())
                 };
             }
-            if *factor != 1.0 || probe.quantity == crate::model::Quantity::Force {
+            if *factor != 1.0 {
                 study.units.force().into()
             } else {
-                // Per unit force × a force: the response's own unit.
-                let per_force = crate::model::probe::response_unit(study.units, probe);
-                let f = format!("/{}", study.units.force());
-                let unit = per_force.strip_suffix(&f).unwrap_or(&per_force);
-                unit.trim_start_matches('(')
-                    .trim_end_matches(')')
-                    .to_string()
+                amplitude_unit(study, probe)
             }
         }
         ConstraintKind::DampingFactor { .. } => "1".into(),
         ConstraintKind::Isolation { .. } => "Hz".into(),
     }
+}
+
+/// The unit of `probe`'s response per unit force times a force amplitude: the response's
+/// own unit (lbf for a force, in for a displacement, in/s² for an acceleration).
+pub fn amplitude_unit(study: &Study, probe: &crate::model::Probe) -> String {
+    if probe.quantity == crate::model::Quantity::Force {
+        return study.units.force().into();
+    }
+    let per_force = crate::model::probe::response_unit(study.units, probe);
+    let f = format!("/{}", study.units.force());
+    let unit = per_force.strip_suffix(&f).unwrap_or(&per_force);
+    unit.trim_start_matches('(')
+        .trim_end_matches(')')
+        .to_string()
 }
 
 /// "at lower bound", "at upper bound" or "" for variable `i` of the optimum.
@@ -78,10 +86,12 @@ pub fn multiplier(r: &MountsRun, i: usize) -> Option<f64> {
 
 /// The unit of constraint `i`'s multiplier.
 pub fn multiplier_unit(r: &MountsRun, obj_unit: &str, i: usize) -> String {
-    format!(
-        "{obj_unit} per {}",
-        constraint_unit(r.study, &r.problem.constraints[i].kind)
-    )
+    let unit = constraint_unit(r.study, &r.problem.constraints[i].kind);
+    if dimensionless(&unit) {
+        format!("{obj_unit} per unit")
+    } else {
+        format!("{obj_unit} per {unit}")
+    }
 }
 
 /// The short table of stdout: variables with bound flags, constraints with margin and
@@ -93,7 +103,7 @@ pub fn console_text(r: &MountsRun, obj_unit: &str) -> String {
         v.push(vec![
             var.name.clone(),
             sig(best.x[i], 4),
-            var.unit.clone(),
+            unit_cell(&var.unit),
             bound_text(r, i).into(),
         ]);
     }
@@ -111,7 +121,7 @@ pub fn console_text(r: &MountsRun, obj_unit: &str) -> String {
                 con.name.clone(),
                 sig(cv.value, 4),
                 sig(cv.margin, 3),
-                constraint_unit(r.study, &con.kind),
+                unit_cell(&constraint_unit(r.study, &con.kind)),
                 multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
                 multiplier_unit(r, obj_unit, i),
             ]);

@@ -42,7 +42,12 @@ pub fn named_values(r: &MountsRun) -> BTreeMap<String, f64> {
             put(format!("{name}.{}", v.name), o.best.x[i]);
         }
     }
-    if let Some(p) = &r.pareto {
+    // The front's measures as the report reads them (× a named load case's amplitude).
+    if let Some(p) = &r
+        .pareto
+        .as_ref()
+        .map(|p| super::views::read_front(r.study, p))
+    {
         let (n1, n2) = (&p.spec.first.name, &p.spec.second.name);
         if let Some(k) = p.knee.map(|k| &p.front[k]) {
             put(format!("pareto.knee.{n1}"), k.first);

@@ -5,7 +5,7 @@
 use crate::optimise::evaluate::Evaluation;
 use crate::optimise::problem::MeasureKind;
 use crate::report::markdown::Markdown;
-use crate::report::table::{num, sig, Table};
+use crate::report::table::{labelled, num, sig, unit_cell, Table};
 use crate::report::Artifacts;
 
 use super::super::JobError;
@@ -92,7 +92,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         super::optimality::console_text(r, &obj_unit)
     ) + &robust_console;
     if let Some(f) = &r.pareto {
-        out.console.push_str(&super::views::front_console(f));
+        out.console.push_str(&super::views::front_console(r, f));
     }
     if super::relax::wanted(r.problem) {
         out.console.push_str(&super::verdict::console(r, &obj_unit));
@@ -313,7 +313,7 @@ fn variables_table(r: &MountsRun) -> Table {
             num(v.upper),
             sig(as_built.x[i], 4),
             sig(best.x[i], 4),
-            v.unit.clone(),
+            unit_cell(&v.unit),
             sig(dfdx, 3),
             sig(el, 3),
             super::optimality::bound_text(r, i).into(),
@@ -371,7 +371,7 @@ fn constraints_table(r: &MountsRun) -> Table {
     {
         let active = b.normalised.abs() <= ACTIVE_TOLERANCE;
         t.push(vec![
-            format!("{} ({})", c.name, constraint_unit(r.study, &c.kind)),
+            labelled(&c.name, &constraint_unit(r.study, &c.kind)),
             sig(a.value, 4),
             sig(b.value, 4),
             sig(b.margin, 3),

@@ -84,6 +84,9 @@ pub struct MountsRun<'a> {
     /// Each binding response limit relaxed 10 % and re-solved (studies posed against the
     /// as-built car only: [`super::relax::wanted`]).
     pub relaxed: Vec<super::relax::Relaxed>,
+    /// Static sag under the bodies' weights of every connector whose rate a variable sets,
+    /// as built and at the optimum (what the pitch-plane model can say of static sag).
+    pub static_sag: Vec<super::sag::SagRow>,
 }
 
 impl MountsRun<'_> {
@@ -163,6 +166,7 @@ pub fn run_mounts<'a>(
         None => None,
     };
     let objective_gradient = objective_gradient(&ev, best)?;
+    let static_sag = super::sag::sag_rows(&ev, study.units, &as_built.x, &best.x);
     let (net, case) = ev.space.apply(&best.x);
     let estimates = study
         .decoupled
@@ -196,6 +200,7 @@ pub fn run_mounts<'a>(
         summary: super::super::quantities(study)?.values,
         robust,
         relaxed,
+        static_sag,
         main,
     })
 }

@@ -11,7 +11,7 @@
 use crate::optimise::kkt::Bound;
 use crate::optimise::problem::{ConstraintKind, LimitBasis};
 use crate::report::markdown::Markdown;
-use crate::report::table::{sig, Table};
+use crate::report::table::{sig, unit_after, unit_cell, Table};
 
 use super::optimality::{constraint_unit, multiplier};
 use super::relax::{binding, Relaxed, RELAXATION};
@@ -41,7 +41,7 @@ fn db(from: f64, to: f64) -> String {
 }
 
 /// Each variable: as built, optimum, change, bound and what the bound costs.
-fn variables_table(r: &MountsRun) -> Table {
+fn variables_table(r: &MountsRun, obj_unit: &str) -> Table {
     let best = r.best();
     let mut t = Table::new(&[
         "variable",
@@ -57,15 +57,26 @@ fn variables_table(r: &MountsRun) -> Table {
             sig(r.as_built.x[i], 4),
             sig(best.x[i], 4),
             change(r.as_built.x[i], best.x[i]),
-            v.unit.clone(),
-            bound_cost(r, i),
+            unit_cell(&v.unit),
+            bound_cost(r, obj_unit, i),
         ]);
     }
     t
 }
 
+/// True when the objective alone would improve by moving variable `i` off its bound into
+/// the box: the constraints, not the objective, hold it there.
+fn held_by_constraints(r: &MountsRun, i: usize) -> bool {
+    let g = r.objective_gradient.get(i).copied().unwrap_or(0.0);
+    match r.kkt.as_ref().map(|k| k.bounds[i]) {
+        Some(Bound::Lower) => g < 0.0,
+        Some(Bound::Upper) => g > 0.0,
+        _ => false,
+    }
+}
+
 /// "lower (0.25): moving it 10 % further would lower the objective by ≈ x" or "".
-fn bound_cost(r: &MountsRun, i: usize) -> String {
+fn bound_cost(r: &MountsRun, obj_unit: &str, i: usize) -> String {
     let Some(k) = &r.kkt else {
         return String::new();
     };
@@ -75,12 +86,26 @@ fn bound_cost(r: &MountsRun, i: usize) -> String {
         Bound::Lower => ("lower", v.lower),
         Bound::Upper => ("upper", v.upper),
     };
+    let multiplier = format!(
+        "bound multiplier {} {obj_unit} per unit-cube length",
+        sig(k.bound_multipliers[i], 3)
+    );
+    if held_by_constraints(r, i) {
+        // The objective's own slope points into the box: the binding limits price it out.
+        return format!(
+            "{name} ({}{}): the objective alone would gain from moving it in (∂objective/∂x = \
+             {} {obj_unit} per {}), but the binding constraints cost more than that gains \
+             ({multiplier})",
+            sig(at, 4),
+            unit_after(&v.unit),
+            sig(r.objective_gradient[i], 3),
+            unit_cell(&v.unit)
+        );
+    }
     if at == 0.0 {
         // A rate or rate scale cannot go below nothing: the multiplier says each bit costs.
         return format!(
-            "{name} (0): none wanted — any of it makes the objective worse (bound multiplier \
-             {} per unit-cube length)",
-            sig(k.bound_multipliers[i], 3)
+            "{name} (0): none wanted — any of it makes the objective worse ({multiplier})"
         );
     }
     // 10 % of the bound's value, in unit-cube length.
@@ -91,10 +116,11 @@ fn bound_cost(r: &MountsRun, i: usize) -> String {
         dx / (v.upper - v.lower)
     };
     format!(
-        "{name} ({}): bound multiplier {} per unit-cube length, ≈ {} less objective for the \
-         bound moved 10 %",
+        "{name} ({}{}): the objective keeps improving past it and no modelled limit stops it \
+         first, so the bound (the design range the study allows) is what holds it; \
+         {multiplier}, ≈ {} {obj_unit} less objective for the bound moved 10 %",
         sig(at, 4),
-        sig(k.bound_multipliers[i], 3),
+        unit_after(&v.unit),
         sig(k.bound_multipliers[i] * du, 3)
     )
 }
@@ -128,13 +154,13 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
                 _ => change(a, b),
             },
             limit_text(&c.kind, limit),
-            constraint_unit(r.study, &c.kind),
+            unit_cell(&constraint_unit(r.study, &c.kind)),
             if binds { "yes" } else { "no" }.into(),
             multiplier(r, i).map_or("n/a".into(), |m| {
                 format!(
-                    "{} {obj_unit} per {}",
+                    "{} {}",
                     sig(m, 3),
-                    constraint_unit(r.study, &c.kind)
+                    super::optimality::multiplier_unit(r, obj_unit, i)
                 )
             }),
             match relaxed {
@@ -210,34 +236,107 @@ fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
             binds.join(", ")
         )
     });
-    let on_bound: Vec<String> = r
-        .kkt
-        .iter()
-        .flat_map(|k| k.bounds.iter().enumerate())
-        .filter(|(_, b)| **b != Bound::Free)
-        .map(|(i, b)| {
-            format!(
-                "{} ({})",
-                r.problem.variables[i].name,
-                if *b == Bound::Lower { "lower" } else { "upper" }
-            )
-        })
-        .collect();
-    if !on_bound.is_empty() {
+    let on_bound = |held: bool| -> Vec<String> {
+        r.kkt
+            .iter()
+            .flat_map(|k| k.bounds.iter().enumerate())
+            .filter(|(i, b)| **b != Bound::Free && held_by_constraints(r, *i) == held)
+            .map(|(i, b)| {
+                format!(
+                    "{} ({})",
+                    r.problem.variables[i].name,
+                    if *b == Bound::Lower { "lower" } else { "upper" }
+                )
+            })
+            .collect()
+    };
+    let (pushed, held) = (on_bound(false), on_bound(true));
+    if !pushed.is_empty() {
         lines.push(format!(
-            "On a bound: {}. Physics puts the optimum there — no modelled limit stops the \
-             variable first; what the bound costs is in the table (bound multiplier).",
-            on_bound.join(", ")
+            "On a bound, pushed there by the objective: {}. Physics puts the optimum there — \
+             no modelled limit stops the variable first; what the bound costs is in the table \
+             (bound multiplier).",
+            pushed.join(", ")
+        ));
+    }
+    if !held.is_empty() {
+        lines.push(format!(
+            "On a bound, held there by the binding constraints: {} — the objective alone would \
+             move it into the range, the limits it would break cost more.",
+            held.join(", ")
         ));
     }
     lines
+}
+
+/// What the pitch-plane model does not check, and the static sag it can compute: each
+/// variable-rate connector's deflection under the bodies' weights as built and at the
+/// optimum. `None` when no variable sets a spring rate.
+pub fn not_modelled(r: &MountsRun) -> Option<String> {
+    if r.static_sag.is_empty() {
+        return None;
+    }
+    let (study, net) = (r.study, &r.study.network);
+    let (len, force) = (study.units.length(), study.units.force());
+    let stiffness = study.units.stiffness();
+    let g = study.units.standard_gravity();
+    let mut carried: Vec<usize> = r
+        .static_sag
+        .iter()
+        .filter_map(|s| match net.connectors[s.connector].a {
+            crate::model::Attachment::Body { body, .. } => Some(body),
+            crate::model::Attachment::Ground => None,
+        })
+        .collect();
+    carried.sort_unstable();
+    carried.dedup();
+    let weights: Vec<String> = carried
+        .iter()
+        .map(|&b| {
+            format!(
+                "{} m·g = {} {force}",
+                net.bodies[b].name,
+                sig(net.bodies[b].mass() * g, 4)
+            )
+        })
+        .collect();
+    let rows: Vec<String> = r
+        .static_sag
+        .iter()
+        .map(|s| {
+            format!(
+                "{} {} {len} as built ({} {stiffness}) → {} {len} at the optimum ({} {stiffness}, \
+                 carrying {} {force}; {})",
+                net.connectors[s.connector].name,
+                sig(s.sag_as_built, 4),
+                sig(s.rate_as_built, 4),
+                sig(s.sag_optimum, 4),
+                sig(s.rate_optimum, 4),
+                sig(s.load_optimum, 4),
+                change(s.sag_as_built, s.sag_optimum)
+            )
+        })
+        .collect();
+    Some(format!(
+        "**Not checked here.** This pitch-plane model has no limit on the mounts' static sag \
+         under the engine's weight and does not model their wind-up under drive torque (torque \
+         roll): a softer mount sags and rolls more, and nothing above stops it. The static \
+         deflection it can compute, at rest under every body's weight at its c.g. (K x = \
+         weight{}{}): {}. Check sag and torque roll against the mounts' travel with `optimise \
+         powertrain` (the six-DOF powertrain model, e.g. \
+         studies/hillman_minx_1968_powertrain.toml: static sag and mount loads under weight and \
+         drive torque) before adopting these rates.",
+        if weights.is_empty() { "" } else { "; " },
+        weights.join(", "),
+        rows.join("; ")
+    ))
 }
 
 /// The report's "Verdict" section.
 pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
     md.heading("Verdict: what the mounts, dampers and bushes should be, and what it costs");
     md.para(&summary(r, obj_unit).join(" "));
-    md.table(&variables_table(r));
+    md.table(&variables_table(r, obj_unit));
     md.para(&format!(
         "Constraints at the as-built design and at the optimum (change in dB for responses: \
          20 log10(optimum/as built)). A multiplier is the objective's local gain per unit of \
@@ -246,6 +345,28 @@ pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
         sig(100.0 * RELAXATION, 2)
     ));
     md.table(&constraints_table(r, obj_unit));
+    if !r.estimates.is_empty() {
+        let e: Vec<String> = r
+            .estimates
+            .iter()
+            .map(|d| {
+                format!(
+                    "{} {} Hz, η = {}",
+                    d.name,
+                    sig(d.frequency_hz, 4),
+                    sig(d.damping_factor, 3)
+                )
+            })
+            .collect();
+        md.para(&format!(
+            "Decoupled estimates at the optimum (natural frequency, eqs 3.3; damping factor η = \
+             c/c_c, eqs 3.4): {}.",
+            e.join("; ")
+        ));
+    }
+    if let Some(text) = not_modelled(r) {
+        md.para(&text);
+    }
 }
 
 /// The short stdout block.
@@ -257,11 +378,11 @@ pub fn console(r: &MountsRun, obj_unit: &str) -> String {
     }
     for (i, v) in r.problem.variables.iter().enumerate() {
         text.push_str(&format!(
-            "  {}: {} → {} {} ({})\n",
+            "  {}: {} → {}{} ({})\n",
             v.name,
             sig(r.as_built.x[i], 4),
             sig(best.x[i], 4),
-            v.unit,
+            unit_after(&v.unit),
             change(r.as_built.x[i], best.x[i])
         ));
     }
@@ -269,14 +390,34 @@ pub fn console(r: &MountsRun, obj_unit: &str) -> String {
         if let ConstraintKind::Response { .. } = c.kind {
             let (a, b) = (r.as_built.constraints[i].value, best.constraints[i].value);
             text.push_str(&format!(
-                "  {}: {} → {} {} ({})\n",
+                "  {}: {} → {}{} ({})\n",
                 c.name,
                 sig(a, 4),
                 sig(b, 4),
-                constraint_unit(r.study, &c.kind),
+                unit_after(&constraint_unit(r.study, &c.kind)),
                 db(a, b)
             ));
         }
+    }
+    if !r.static_sag.is_empty() {
+        let len = r.study.units.length();
+        let rows: Vec<String> = r
+            .static_sag
+            .iter()
+            .map(|s| {
+                format!(
+                    "{} {} → {} {len}",
+                    r.study.network.connectors[s.connector].name,
+                    sig(s.sag_as_built, 4),
+                    sig(s.sag_optimum, 4)
+                )
+            })
+            .collect();
+        text.push_str(&format!(
+            "  not checked: static sag and torque roll (use optimise powertrain); static sag under \
+             weight {}\n",
+            rows.join(", ")
+        ));
     }
     text
 }

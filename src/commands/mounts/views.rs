@@ -5,7 +5,7 @@
 //! Neighbours: values from [`super::carpets`] and [`super::front`]; drawn with
 //! `report::carpet` and `report::front_plot`.
 
-use crate::model::response_unit_under;
+use crate::model::{response_unit_under, LoadPoint};
 use crate::optimise::problem::{Measure, MeasureKind};
 use crate::report::carpet::{render_carpet, CarpetAxis, CarpetLimit, CarpetPlot};
 use crate::report::front_plot::{render_front, FrontPlot};
@@ -15,8 +15,10 @@ use crate::report::Artifacts;
 use crate::study::Study;
 
 use super::super::JobError;
-use super::optimality::constraint_unit;
+use super::front::PlanePoint;
+use super::optimality::{amplitude_unit, constraint_unit};
 use super::run::{CarpetRun, FrontRun, MountsRun};
+use crate::report::table::{labelled, plain, unit_after};
 
 /// A measure's unit: per unit of its load case's force at the reference frequency (or of its
 /// road displacement).
@@ -36,6 +38,78 @@ pub fn measure_unit(study: &Study, m: &Measure) -> String {
         unit
     } else {
         format!("{unit} of {}", study.load_cases[m.load_case].name)
+    }
+}
+
+/// How a measure is read in the report, stdout, the CSV columns added for it and the plots:
+/// the value computed (per unit of its load case) times `scale`, in `unit`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reading {
+    /// Multiplier on the computed value: the load case's amplitude (at its reference
+    /// frequency) for a named `[[load_cases]]` force or moment, 1 otherwise.
+    pub scale: f64,
+    /// The unit the scaled value is in.
+    pub unit: String,
+    /// " under engine_secondary (124 lbf at 50 Hz, ∝ f²)", or "" for the default load case.
+    pub under: String,
+}
+
+impl Reading {
+    /// "lbf under engine_secondary (124 lbf at 50 Hz, ∝ f²)".
+    pub fn label(&self) -> String {
+        format!("{}{}", self.unit, self.under)
+    }
+
+    /// The unit and load case's name, short enough for a CSV header: "lbf under engine_secondary".
+    pub fn header(&self, study: &Study, m: &Measure) -> String {
+        if m.load_case == 0 {
+            self.unit.clone()
+        } else {
+            format!("{} under {}", self.unit, study.load_cases[m.load_case].name)
+        }
+    }
+}
+
+/// How measure `m` reads: under a named `[[load_cases]]` with a force or moment amplitude, the
+/// response per unit of it times that amplitude, in the unit a constraint on the same
+/// response uses (lbf for a transmitted force): so the noise front reads against the noise
+/// limit. Under the study's `[excitation]` (the objective's load case) a measure stays a
+/// transfer function per unit force, as the objective and the thesis's mobilities do; under
+/// a road case (amplitude 1) it stays per unit road displacement.
+pub fn measure_reading(study: &Study, m: &Measure) -> Reading {
+    let case = &study.load_cases[m.load_case];
+    let physical = matches!(case.point, LoadPoint::Force(_) | LoadPoint::Moment(_));
+    if m.load_case == 0 || !physical || m.road.is_some() || m.normalise_static {
+        return Reading {
+            scale: 1.0,
+            unit: measure_unit(study, m),
+            under: String::new(),
+        };
+    }
+    let per = match case.point {
+        LoadPoint::Moment(_) => format!("{}·{}", study.units.force(), study.units.length()),
+        _ => study.units.force().to_string(),
+    };
+    let growth = if case.exponent == 0.0 {
+        String::new()
+    } else if case.exponent == 2.0 {
+        ", ∝ f²".to_string()
+    } else {
+        format!(", ∝ f^{}", plain(case.exponent))
+    };
+    let at = if case.exponent == 0.0 {
+        String::new()
+    } else {
+        format!(" at {} Hz", plain(case.reference_hz))
+    };
+    Reading {
+        scale: case.force.abs(),
+        unit: amplitude_unit(study, &study.outputs[m.output]),
+        under: format!(
+            " under {} ({} {per}{at}{growth})",
+            case.name,
+            plain(case.force.abs())
+        ),
     }
 }
 
@@ -84,10 +158,13 @@ pub fn carpets_and_front(
 fn carpet_csv(r: &MountsRun) -> Table {
     let mut header: Vec<String> = vec!["x".into(), "y".into(), "objective".into()];
     header.extend(r.problem.constraints.iter().map(|k| k.name.clone()));
-    header.extend(["feasible", "carpet", "shown"].map(String::from));
+    header.extend(["feasible", "carpet", "shown", "shown_read", "shown_unit"].map(String::from));
     let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let mut t = Table::new(&h);
     for (k, c) in r.carpets.iter().enumerate() {
+        let measure = shown_measure(r, c);
+        let reading = measure_reading(r.study, measure);
+        let unit = reading.header(r.study, measure);
         for (e, v) in c.evaluations.iter().zip(&c.shown) {
             let mut row = vec![
                 num(e.x[c.spec.x]),
@@ -98,10 +175,20 @@ fn carpet_csv(r: &MountsRun) -> Table {
             row.push(if e.feasible() { "1" } else { "0" }.into());
             row.push((k + 1).to_string());
             row.push(num(*v));
+            row.push(num(v * reading.scale));
+            row.push(unit.clone());
             t.push(row);
         }
     }
     t
+}
+
+/// The measure carpet `c` draws: its `of`, else the objective.
+fn shown_measure<'a>(r: &'a MountsRun, c: &'a CarpetRun) -> &'a Measure {
+    c.spec
+        .shows
+        .as_ref()
+        .unwrap_or(&r.problem.objective.measure)
 }
 
 fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
@@ -110,23 +197,21 @@ fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
     let axis = |i: usize| {
         let v = &r.problem.variables[i];
         CarpetAxis {
-            label: format!("{} ({})", v.name, v.unit),
+            label: labelled(&v.name, &v.unit),
             lower: v.lower,
             upper: v.upper,
             log: v.log,
         }
     };
     let (ax, ay) = (axis(sx), axis(sy));
-    let measure = c
-        .spec
-        .shows
-        .as_ref()
-        .unwrap_or(&r.problem.objective.measure);
+    let measure = shown_measure(r, c);
+    let reading = measure_reading(study, measure);
     let value_label = format!(
         "{} ({})",
         study.outputs[measure.output].name,
-        measure_unit(study, measure)
+        reading.label()
     );
+    let values: Vec<f64> = c.shown.iter().map(|v| v * reading.scale).collect();
     let limits: Vec<CarpetLimit> = r
         .problem
         .constraints
@@ -155,7 +240,14 @@ fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
         .iter()
         .enumerate()
         .filter(|(i, _)| *i != sx && *i != sy)
-        .map(|(i, v)| format!("{} = {} {}", v.name, sig(c.held_at[i], 4), v.unit))
+        .map(|(i, v)| {
+            format!(
+                "{} = {}{}",
+                v.name,
+                sig(c.held_at[i], 4),
+                unit_after(&v.unit)
+            )
+        })
         .collect();
     let caption = if held.is_empty() {
         "no other variables".to_string()
@@ -181,19 +273,42 @@ fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
         y: &ay,
         value_label: &value_label,
         resolution: c.spec.resolution,
-        values: &c.shown,
+        values: &values,
         limits: &limits,
         optimum: c.optimum_unit,
         markers: &markers,
     })?)
 }
 
-fn front_files(
-    r: &MountsRun,
-    f: &FrontRun,
-    out: &mut Artifacts,
-    md: &mut Markdown,
-) -> Result<(), JobError> {
+/// The front as the report reads it: each measure times its [`Reading::scale`] (the
+/// hypervolume times both), so a measure under a named load case reads in the unit of a
+/// constraint on it.
+pub fn read_front(study: &Study, f: &FrontRun) -> FrontRun {
+    let (s1, s2) = (
+        measure_reading(study, &f.spec.first.measure).scale,
+        measure_reading(study, &f.spec.second.measure).scale,
+    );
+    let scaled = |p: &PlanePoint| PlanePoint {
+        first: p.first * s1,
+        second: p.second * s2,
+        ..p.clone()
+    };
+    FrontRun {
+        front: f.front.iter().map(scaled).collect(),
+        cloud: f.cloud.iter().map(scaled).collect(),
+        as_built: scaled(&f.as_built),
+        optimum: scaled(&f.optimum),
+        hypervolume: f
+            .hypervolume
+            .map(|(hv, (a, b))| (hv * s1 * s2, (a * s1, b * s2))),
+        ..f.clone()
+    }
+}
+
+/// pareto.csv: the two measures per unit of their load cases (the contract's first columns),
+/// the variables, the knee flag, then each measure under a named load case as read (× its
+/// amplitude), its unit in the header.
+fn pareto_csv(r: &MountsRun, f: &FrontRun) -> Table {
     let study = r.study;
     let (m1, m2) = (&f.spec.first, &f.spec.second);
     let (u1, u2) = (
@@ -208,15 +323,44 @@ fn front_files(
             .map(|v| format!("{} [{}]", v.name, v.unit)),
     );
     header.push("knee".into());
+    let read: Vec<(usize, Reading)> = [m1, m2]
+        .iter()
+        .enumerate()
+        .map(|(k, m)| (k, measure_reading(study, &m.measure)))
+        .filter(|(_, rd)| !rd.under.is_empty())
+        .collect();
+    for (k, rd) in &read {
+        let m = if *k == 0 { m1 } else { m2 };
+        header.push(format!("{} [{}]", m.name, rd.header(study, &m.measure)));
+    }
     let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     let mut t = Table::new(&h);
     for (i, p) in f.front.iter().enumerate() {
         let mut row = vec![num(p.first), num(p.second)];
         row.extend(p.x.iter().map(|v| num(*v)));
         row.push(if f.knee == Some(i) { "1" } else { "0" }.into());
+        for (k, rd) in &read {
+            row.push(num(if *k == 0 { p.first } else { p.second } * rd.scale));
+        }
         t.push(row);
     }
-    out.file("pareto.csv", t.to_csv());
+    t
+}
+
+fn front_files(
+    r: &MountsRun,
+    f: &FrontRun,
+    out: &mut Artifacts,
+    md: &mut Markdown,
+) -> Result<(), JobError> {
+    let study = r.study;
+    out.file("pareto.csv", pareto_csv(r, f).to_csv());
+    let f = &read_front(study, f);
+    let (m1, m2) = (&f.spec.first, &f.spec.second);
+    let (u1, u2) = (
+        measure_reading(study, &m1.measure).label(),
+        measure_reading(study, &m2.measure).label(),
+    );
     let cloud: Vec<(f64, f64, bool)> = f
         .cloud
         .iter()
@@ -227,11 +371,14 @@ fn front_files(
     let y_label = format!("{}: {} ({u2})", m2.name, measure_text(study, &m2.measure));
     let caption = match (&f.hypervolume, f.conflicting) {
         (Some((hv, rf)), true) => format!(
-            "{} front points by ε-constraint; hypervolume {} to the reference point ({}, {})",
+            "{} front points by ε-constraint; hypervolume {} {} to the reference point ({} {}, {} {})",
             f.front.len(),
             sig(*hv, 4),
+            hypervolume_unit(study, f),
             sig(rf.0, 4),
-            sig(rf.1, 4)
+            measure_reading(study, &m1.measure).unit,
+            sig(rf.1, 4),
+            measure_reading(study, &m2.measure).unit
         ),
         _ => format!(
             "{} and {} do not conflict: one design minimises both",
@@ -264,41 +411,68 @@ fn front_files(
     Ok(())
 }
 
-/// The front's line on stdout.
-pub fn front_console(f: &FrontRun) -> String {
+/// The hypervolume's unit: the product of the two measures' units as read.
+fn hypervolume_unit(study: &Study, f: &FrontRun) -> String {
+    format!(
+        "{} × {}",
+        measure_reading(study, &f.spec.first.measure).unit,
+        measure_reading(study, &f.spec.second.measure).unit
+    )
+}
+
+/// The front's line on stdout, each measure as read ([`read_front`]) with its unit.
+pub fn front_console(r: &MountsRun, f: &FrontRun) -> String {
+    let study = r.study;
+    let f = &read_front(study, f);
     let (m1, m2) = (&f.spec.first.name, &f.spec.second.name);
+    let (r1, r2) = (
+        measure_reading(study, &f.spec.first.measure),
+        measure_reading(study, &f.spec.second.measure),
+    );
     if f.front.is_empty() {
         return format!("front {m1} vs {m2}: {NO_FEASIBLE}\n");
     }
     match (&f.hypervolume, f.conflicting) {
         (Some((hv, rf)), true) => format!(
-            "front {m1} vs {m2}: {} optimal designs, {m1} {}–{}, {m2} {}–{}; hypervolume {} (reference {}, {})\n",
+            "front {m1} vs {m2}: {} optimal designs, {m1} {}–{} {}, {m2} {}–{} {}; hypervolume {} {} (reference {m1} {}, {m2} {})\n",
             f.front.len(),
             sig(f.front[0].first, 5),
             sig(f.front[f.front.len() - 1].first, 5),
+            r1.label(),
             sig(f.front[f.front.len() - 1].second, 5),
             sig(f.front[0].second, 5),
+            r2.label(),
             sig(*hv, 5),
+            hypervolume_unit(study, f),
             sig(rf.0, 5),
             sig(rf.1, 5)
         ),
         _ => format!(
-            "front {m1} vs {m2}: the two measures do not conflict — one design minimises both ({m1} {}, {m2} {}); no front drawn\n",
+            "front {m1} vs {m2}: the two measures do not conflict — one design minimises both ({m1} {} {}, {m2} {} {}); no front drawn\n",
             sig(f.front[0].first, 5),
-            sig(f.front[0].second, 5)
+            r1.unit,
+            sig(f.front[0].second, 5),
+            r2.label()
         ),
     }
 }
 
-/// The front's paragraph in the report.
+/// The front's paragraph in the report, each measure as read ([`read_front`]) with its unit.
 pub fn front_text(r: &MountsRun, f: &FrontRun) -> String {
+    let study = r.study;
+    let f = &read_front(study, f);
     let (m1, m2) = (&f.spec.first, &f.spec.second);
+    let (r1, r2) = (
+        measure_reading(study, &m1.measure),
+        measure_reading(study, &m2.measure),
+    );
+    let (u1, u2) = (&r1.unit, &r2.unit);
     let design = |x: &[f64]| {
         r.problem
             .variables
             .iter()
             .zip(x)
-            .map(|(v, x)| format!("{} = {}", v.name, sig(*x, 4)))
+            .map(|(v, x)| format!("{} = {}{}", v.name, sig(*x, 4), unit_after(&v.unit)))
             .collect::<Vec<_>>()
             .join(", ")
     };
@@ -309,7 +483,7 @@ pub fn front_text(r: &MountsRun, f: &FrontRun) -> String {
         let p = &f.front[0];
         return format!(
             "{} and {} do not conflict: their constrained optima coincide (within {} relative), \
-             so there is no front to draw — one design minimises both: {} {}, {} {} at {}.",
+             so there is no front to draw — one design minimises both: {} {} {u1}, {} {} {}, at {}.",
             m1.name,
             m2.name,
             super::front::COINCIDE,
@@ -317,30 +491,34 @@ pub fn front_text(r: &MountsRun, f: &FrontRun) -> String {
             sig(p.first, 5),
             m2.name,
             sig(p.second, 5),
+            r2.label(),
             design(&p.x)
         );
     }
     let (a, b) = (&f.front[0], &f.front[f.front.len() - 1]);
     let mut s = format!(
         "{} non-dominated designs, each the optimum of the constrained problem with {} ≤ ε \
-         (augmented ε-constraint, {} ε values, {} solver evaluations). {} runs from {} (its own \
-         optimum) to {} (at the {} optimum), {} from {} to {}.",
+         (augmented ε-constraint, {} ε values, {} solver evaluations). {} runs from {} {} (its \
+         own optimum) to {} (at the {} optimum), {} from {} to {} {}.",
         f.front.len(),
         m2.name,
         f.spec.points,
         f.evaluations,
         m1.name,
         sig(a.first, 5),
+        r1.label(),
         sig(b.first, 5),
         m2.name,
         m2.name,
         sig(a.second, 5),
-        sig(b.second, 5)
+        sig(b.second, 5),
+        r2.label()
     );
     if let Some((hv, rf)) = &f.hypervolume {
         s.push_str(&format!(
-            " Hypervolume {} with the reference point ({} {}, {} {}) = the front's worst values + 10 % of its extent.",
+            " Hypervolume {} {} with the reference point ({} {} {u1}, {} {} {u2}) = the front's worst values + 10 % of its extent.",
             sig(*hv, 5),
+            hypervolume_unit(study, f),
             m1.name,
             sig(rf.0, 5),
             m2.name,
@@ -349,7 +527,7 @@ pub fn front_text(r: &MountsRun, f: &FrontRun) -> String {
     }
     match f.knee.map(|k| &f.front[k]) {
         Some(k) => s.push_str(&format!(
-            " Knee (farthest from the line joining the extremes, both measures scaled to the front): {} {}, {} {}, at {}.",
+            " Knee (farthest from the line joining the extremes, both measures scaled to the front): {} {} {u1}, {} {} {u2}, at {}.",
             m1.name,
             sig(k.first, 4),
             m2.name,
