@@ -179,6 +179,12 @@ fn a_measure_under_a_named_load_case_reads_in_the_constraints_unit_everywhere() 
         );
         read.push(c[new]);
     }
+    // The report and stdout give the front's noise range in the same numbers as the file.
+    let (first, last) = (sig(read[0], 5), sig(read[read.len() - 1], 5));
+    let range = format!("noise from {first} to {last} {under}");
+    assert!(report.contains(&range), "`{range}` not in {report}");
+    let range = format!("noise {last}–{first} {under}");
+    assert!(r.console.contains(&range), "`{range}` not in {}", r.console);
     let least = read.iter().copied().fold(f64::INFINITY, f64::min);
     let most = read.iter().copied().fold(0.0, f64::max);
     assert!(
@@ -250,4 +256,28 @@ fn the_verdict_states_the_static_sag_as_m_g_over_k_and_what_is_not_checked() {
     assert!(r
         .console
         .contains("not checked: static sag and torque roll"));
+}
+
+#[test]
+fn a_variable_on_a_bound_is_said_to_be_held_by_the_limits_or_pushed_by_the_objective() {
+    let r = run(ONE_MOUNT);
+    let report = r.file("report.md");
+    let pushed = report.contains("On a bound, pushed there by the objective: eta");
+    let held = report.contains("On a bound, held there by the binding constraints: eta");
+    assert!(
+        pushed != held,
+        "eta sits on its lower bound: exactly one reason, {report}"
+    );
+    // The reason follows the sign of ∂objective/∂x in the design-variables table: at a
+    // lower bound, a negative slope means the objective alone would move it in.
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("| eta | 0.02 | 0.4 |"))
+        .expect("eta's design-variables row");
+    let slope: f64 = row.split('|').nth(7).unwrap().trim().parse().unwrap();
+    assert_eq!(held, slope < 0.0, "{row}");
+    assert!(
+        report.contains("(in/s²)/lbf per unit-cube length"),
+        "bound multiplier unit"
+    );
 }

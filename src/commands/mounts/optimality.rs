@@ -84,6 +84,17 @@ pub fn multiplier(r: &MountsRun, i: usize) -> Option<f64> {
     Some(k.constraint_multipliers[i] / limit.max(f64::MIN_POSITIVE))
 }
 
+/// Constraint `i`'s multiplier for people: "0 (slack)" for a constraint with room to its
+/// limit (complementary slackness: its dual is zero up to the LP's round-off, which printed
+/// as 1e-14 reads as a price), "n/a" without a KKT solution.
+pub fn multiplier_text(r: &MountsRun, i: usize) -> String {
+    match multiplier(r, i) {
+        None => "n/a".into(),
+        Some(_) if r.best().constraints[i].normalised < -1e-6 => "0 (slack)".into(),
+        Some(m) => sig(m, 3),
+    }
+}
+
 /// The unit of constraint `i`'s multiplier.
 pub fn multiplier_unit(r: &MountsRun, obj_unit: &str, i: usize) -> String {
     let unit = constraint_unit(r.study, &r.problem.constraints[i].kind);
@@ -122,7 +133,7 @@ pub fn console_text(r: &MountsRun, obj_unit: &str) -> String {
                 sig(cv.value, 4),
                 sig(cv.margin, 3),
                 unit_cell(&constraint_unit(r.study, &con.kind)),
-                multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
+                multiplier_text(r, i),
                 multiplier_unit(r, obj_unit, i),
             ]);
         }
@@ -186,6 +197,17 @@ pub fn constraint_columns(r: &MountsRun, obj_unit: &str, i: usize) -> Vec<String
     ]
 }
 
+/// "variables (mount_stiffness_front, …)": which value is which in a table's list column.
+pub fn variables_header(r: &MountsRun) -> String {
+    let names: Vec<&str> = r
+        .problem
+        .variables
+        .iter()
+        .map(|v| v.name.as_str())
+        .collect();
+    format!("variables ({})", names.join(", "))
+}
+
 /// The report's section: KKT, the starts, and a cross-check that beat the main solver.
 pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
     md.heading("Optimality");
@@ -200,13 +222,14 @@ pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
         summary_line(r, obj_unit)
     ));
     if let Some(ms) = &r.multistart {
+        let variables = variables_header(r);
         let mut t = Table::new(&[
             "start",
             "objective",
             "feasible",
             "evaluations",
             "termination",
-            "variables",
+            &variables,
         ]);
         for run in &ms.runs {
             match &run.outcome {

@@ -293,6 +293,10 @@ fn generated_by(r: &MountsRun) -> String {
 
 fn variables_table(r: &MountsRun) -> Table {
     let (best, as_built) = (r.best(), &r.as_built);
+    let gradient = format!(
+        "∂objective/∂x ({} per the variable's unit)",
+        objective_unit(r)
+    );
     let mut t = Table::new(&[
         "variable",
         "lower",
@@ -300,7 +304,7 @@ fn variables_table(r: &MountsRun) -> Table {
         "as built",
         "optimum",
         "unit",
-        "∂objective/∂x",
+        &gradient,
         "elasticity",
         "bound",
     ]);
@@ -382,7 +386,7 @@ fn constraints_table(r: &MountsRun) -> Table {
             } else {
                 String::new()
             },
-            super::optimality::multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
+            super::optimality::multiplier_text(r, i),
             super::optimality::multiplier_unit(r, &obj_unit, i),
         ]);
     }
@@ -390,13 +394,14 @@ fn constraints_table(r: &MountsRun) -> Table {
 }
 
 fn solvers_table(r: &MountsRun) -> Table {
+    let variables = super::optimality::variables_header(r);
     let mut t = Table::new(&[
         "solver",
         "objective",
         "evaluations",
         "converged",
         "feasible",
-        "variables",
+        &variables,
         "termination",
     ]);
     for s in r.solvers() {

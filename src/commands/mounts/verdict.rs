@@ -34,6 +34,10 @@ fn change(from: f64, to: f64) -> String {
 fn db(from: f64, to: f64) -> String {
     if from > 0.0 && to > 0.0 {
         let d = 20.0 * (to / from).log10();
+        if d.abs() < 0.005 {
+            // At its limit: "−0.00 dB" would read as a loss that is not there.
+            return "0.00 dB".into();
+        }
         format!("{}{:.2} dB", if d < 0.0 { "−" } else { "+" }, d.abs())
     } else {
         "n/a".into()
@@ -156,13 +160,15 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
             limit_text(&c.kind, limit),
             unit_cell(&constraint_unit(r.study, &c.kind)),
             if binds { "yes" } else { "no" }.into(),
-            multiplier(r, i).map_or("n/a".into(), |m| {
-                format!(
+            match multiplier(r, i) {
+                None => "n/a".into(),
+                Some(_) if !binds => "0 (slack)".into(),
+                Some(m) => format!(
                     "{} {}",
                     sig(m, 3),
                     super::optimality::multiplier_unit(r, obj_unit, i)
-                )
-            }),
+                ),
+            },
             match relaxed {
                 Some(Relaxed {
                     objective: Some(o), ..

@@ -355,7 +355,8 @@ fn front_files(
 ) -> Result<(), JobError> {
     let study = r.study;
     out.file("pareto.csv", pareto_csv(r, f).to_csv());
-    let f = &read_front(study, f);
+    let raw = f;
+    let f = &read_front(study, raw);
     let (m1, m2) = (&f.spec.first, &f.spec.second);
     let (u1, u2) = (
         measure_reading(study, &m1.measure).label(),
@@ -406,7 +407,7 @@ fn front_files(
         })?,
     );
     md.heading(&format!("Front: {} against {}", m1.name, m2.name));
-    md.para(&front_text(r, f));
+    md.para(&front_text(r, raw));
     md.image("front", "pareto.svg");
     Ok(())
 }
