@@ -92,13 +92,24 @@ fn the_shake_noise_front_is_exact() {
     let (header, front) = rows(&out.join("pareto.csv"));
     assert_eq!(header[0], "shake [(in/s²)/lbf]");
     assert_eq!(header[1], "noise [lbf/lbf of engine_secondary]");
-    assert_eq!(header.last().map(String::as_str), Some("knee"));
     let s = study(SHAKE);
     let problem = s.optimisation.as_ref().unwrap();
     let pareto = problem.pareto.as_ref().unwrap();
-    assert_eq!(header.len(), 3 + problem.variables.len());
-    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     let n = problem.variables.len();
+    assert_eq!(header[2 + n], "knee");
+    // Added after the contract's columns: noise as the report reads it, × the load case's
+    // 124 lbf (at 50 Hz), in the noise constraint's lbf.
+    assert_eq!(header.len(), 4 + n);
+    assert_eq!(header[3 + n], "noise [lbf under engine_secondary]");
+    let amplitude = s.load_cases[pareto.second.measure.load_case].force;
+    assert_eq!(amplitude, 124.0);
+    for r in &front {
+        assert!(
+            (r[3 + n] - amplitude * r[1]).abs() <= 1e-12 * r[3 + n],
+            "{r:?}"
+        );
+    }
+    let ev = Evaluator::new(DesignSpace::new(s.baseline(), problem));
     for r in &front {
         // Feasible, and the measures are the design's own.
         let x = &r[2..2 + n];
@@ -154,10 +165,18 @@ fn the_shake_noise_front_is_exact() {
     assert!(std::fs::read_to_string(out.join("pareto.svg"))
         .unwrap()
         .contains("lower is better"));
-    // Two 41 × 41 carpets in carpet.csv.
-    let (h, c) = rows(&out.join("carpet.csv"));
+    // Two 41 × 41 carpets in carpet.csv; its last column names the unit of `shown_read`.
+    let mut r = csv::Reader::from_path(out.join("carpet.csv")).unwrap();
+    let h: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(&h[..3], ["x", "y", "objective"]);
-    assert_eq!(c.len(), 2 * 41 * 41);
+    assert_eq!(h.last().map(String::as_str), Some("shown_unit"));
+    let units: Vec<String> = r
+        .records()
+        .map(|rec| rec.unwrap().iter().last().unwrap().to_string())
+        .collect();
+    assert_eq!(units.len(), 2 * 41 * 41);
+    assert_eq!(units[0], "(in/s²)/lbf");
+    assert_eq!(units[units.len() - 1], "lbf under engine_secondary");
 }
 
 #[test]
