@@ -172,7 +172,7 @@ fn the_shake_noise_front_is_exact() {
     assert_eq!(h.last().map(String::as_str), Some("shown_unit"));
     let units: Vec<String> = r
         .records()
-        .map(|rec| rec.unwrap().iter().last().unwrap().to_string())
+        .map(|rec| rec.unwrap().iter().next_back().unwrap().to_string())
         .collect();
     assert_eq!(units.len(), 2 * 41 * 41);
     assert_eq!(units[0], "(in/s²)/lbf");
