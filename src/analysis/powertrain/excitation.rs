@@ -58,7 +58,7 @@ impl Excitation {
     }
 
     /// Load vector on body 0's DOFs at crank speed `crank_rad_s`.
-    fn load(&self, system: &SpatialSystem, crank_rad_s: f64) -> DVector<f64> {
+    pub fn load(&self, system: &SpatialSystem, crank_rad_s: f64) -> DVector<f64> {
         let mut f = DVector::zeros(system.size());
         match self {
             Excitation::Torque {

@@ -16,6 +16,7 @@
 use nalgebra::Vector3;
 
 use super::sensitivity::Sensitivities;
+use super::transmitted::TransmittedForceLimit;
 use super::{LayoutDesign, LayoutProblem};
 
 /// What a constraint's value measures (for its unit).
@@ -59,6 +60,8 @@ pub struct LayoutLimits {
     pub mount_deflection: Option<f64>,
     /// The static load cases the mount limits apply to: (name, [force; moment] at the c.g.).
     pub static_loads: Vec<(String, [f64; 6])>,
+    /// Peak force transmitted through mounts over an rpm range.
+    pub transmitted_force: Option<TransmittedForceLimit>,
 }
 
 /// One point of a constraint: its value in the constraint's quantity, its normalised g and
@@ -173,6 +176,15 @@ impl LayoutProblem {
                 true,
             ));
         }
+        if let Some(t) = &l.transmitted_force {
+            let (lo, hi) = (t.rpm[0], t.rpm[t.rpm.len() - 1]);
+            out.push(info(
+                format!("peak transmitted force {lo}–{hi} rev/min ≤ {:.6}", t.limit),
+                Quantity::Force,
+                t.limit,
+                true,
+            ));
+        }
         out
     }
 
@@ -219,6 +231,17 @@ impl LayoutProblem {
         }
         self.separation_points(d, &f, sens, &mut out);
         self.mount_points(d, sens, &mut out);
+        if let Some(t) = &self.limits.transmitted_force {
+            let grads = sens
+                .and_then(|s| t.gradients(self, &d.system, s.mount_derivatives(), &d.force_peaks));
+            out.push(
+                d.force_peaks
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| upper(p.force, t.limit, grads.as_ref().map(|g| g[k].clone())))
+                    .collect(),
+            );
+        }
         out
     }
 

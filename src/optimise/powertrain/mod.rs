@@ -23,6 +23,7 @@ use super::kkt::{kkt, Kkt};
 use super::multistart::{multistart, StartKind};
 pub mod limits;
 pub mod sensitivity;
+pub mod transmitted;
 
 use super::smooth::{Linearisation, SmoothProblem};
 use super::solver::Solver;
@@ -31,6 +32,7 @@ use crate::linalg::generalised_symmetric_eigen;
 use crate::model::spatial::{Direction, SpatialSystem};
 pub use limits::{LayoutLimits, LimitInfo, Quantity};
 pub use sensitivity::Sensitivities;
+pub use transmitted::{ForcePeak, TransmittedForceLimit};
 
 /// What a layout variable sets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -140,6 +142,8 @@ pub struct LayoutDesign {
     pub deflection: DVector<f64>,
     /// Static deflection under each of the limits' static loads (none without a mount limit).
     pub statics: Vec<DVector<f64>>,
+    /// Peaks of the transmitted force over the limit's rpm range (none without that limit).
+    pub force_peaks: Vec<ForcePeak>,
 }
 
 impl LayoutDesign {
@@ -245,7 +249,14 @@ impl LayoutProblem {
                 .collect(),
             _ => Vec::new(),
         };
+        let force_peaks = match &self.limits.transmitted_force {
+            Some(t) => t
+                .peaks(&system, &model)
+                .ok_or_else(|| fail("the dynamic stiffness is singular at some speed"))?,
+            None => Vec::new(),
+        };
         Ok(LayoutDesign {
+            force_peaks,
             u: u.to_vec(),
             system,
             eigenvalues: eig.values.iter().copied().collect(),

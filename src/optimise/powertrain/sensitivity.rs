@@ -188,6 +188,11 @@ impl Sensitivities {
             .collect()
     }
 
+    /// Per variable, its effect on each mount it moves (∂k_m, ∂T_m).
+    pub(crate) fn mount_derivatives(&self) -> &[Vec<MountDerivative>] {
+        &self.mounts
+    }
+
     /// ∂k_m/∂u_j (global 3 × 3; zero when u_j does not move mount m's rates).
     pub(crate) fn mount_stiffness(&self, j: usize, mount: usize) -> Matrix3<f64> {
         self.mounts[j]

@@ -8,10 +8,11 @@ use toml::Spanned;
 
 use super::schema::{AxisSpec, CoordinateSpec, FrameSpec, LayoutSpec, LayoutVariableSpec};
 use super::Placement;
-use crate::analysis::powertrain::torque_roll_axis;
+use crate::analysis::powertrain::{torque_roll_axis, Excitation};
 use crate::model::spatial::SpatialSystem;
 use crate::optimise::powertrain::{Knob, LayoutLimits, LayoutProblem, LayoutVariable, ModeBand};
 use crate::study::{Locator, StudyError};
+use crate::units::UnitSystem;
 
 type Result<T> = std::result::Result<T, StudyError>;
 
@@ -38,6 +39,10 @@ pub(super) struct Context<'a> {
     pub weight: Vector3<f64>,
     /// The drive-torque reaction as a moment vector, when the study has `[drive]`.
     pub drive_torque: Option<Vector3<f64>>,
+    /// The `[excitation]` scan (empty without one) and its excitations.
+    pub rpm: &'a [f64],
+    pub excitations: &'a [Excitation],
+    pub units: UnitSystem,
 }
 
 impl Context<'_> {
@@ -187,10 +192,15 @@ impl Context<'_> {
             mount_load: positive(&l.max_mount_load, "max_mount_load", "force")?,
             mount_deflection: positive(&l.max_mount_deflection, "max_mount_deflection", "length")?,
             static_loads,
+            transmitted_force: l
+                .transmitted_force
+                .as_ref()
+                .map(|t| self.transmitted_force(t))
+                .transpose()?,
         })
     }
 
-    fn mount_index(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
+    pub(super) fn mount_index(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
         match self
             .system
             .mounts

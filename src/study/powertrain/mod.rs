@@ -32,6 +32,7 @@ mod layout;
 mod placement;
 mod robust;
 mod schema;
+mod transmitted;
 mod validate;
 
 pub use layout::Layout;

@@ -230,5 +230,31 @@ pub struct LayoutSpec {
     pub max_mount_load: Option<Spanned<f64>>,
     /// Largest static deflection of any mount (weight; weight and drive torque).
     pub max_mount_deflection: Option<Spanned<f64>>,
+    /// Peak force transmitted through mounts over an rpm range.
+    pub transmitted_force: Option<Spanned<TransmittedForceSpec>>,
     pub variables: Vec<LayoutVariableSpec>,
+}
+
+/// An excitation of `[excitation]` by its key.
+#[derive(Debug, Deserialize, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ExcitationName {
+    Firing,
+    Secondary,
+}
+
+/// `[layout.transmitted_force]`: peak |F| through mounts over an rpm range ≤ a limit.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransmittedForceSpec {
+    /// Largest peak force, the study's force unit.
+    pub limit: Option<Spanned<f64>>,
+    /// Largest peak as a multiple of the as-built layout's peak.
+    pub relative_to_as_built: Option<Spanned<f64>>,
+    /// The mounts it applies to (default every mount).
+    pub mounts: Option<Spanned<Vec<Spanned<String>>>>,
+    /// The excitations whose responses count (default every one of `[excitation]`).
+    pub excitations: Option<Spanned<Vec<Spanned<ExcitationName>>>>,
+    /// [from, to] rev/min (default the `[excitation]` range).
+    pub rpm: Option<Spanned<Vec<f64>>>,
 }

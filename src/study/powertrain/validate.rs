@@ -155,6 +155,9 @@ impl Check<'_> {
                         -system.bodies[0].mass * units.standard_gravity(),
                     ),
                     drive_torque: drive.as_ref().map(|d| crankshaft_axis * d.reaction()),
+                    rpm: &rpm,
+                    excitations: &excitations,
+                    units,
                 }
                 .layout(l)?,
             ),
