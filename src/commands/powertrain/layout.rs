@@ -241,6 +241,15 @@ pub(super) fn section(
     o: &LayoutOutcome,
     md: &mut Markdown,
 ) {
+    intro(p, o, md);
+    variables_table(study, p, o, md);
+    modes_table(p, o, md);
+    constraints_table(study, p, o, md);
+    optimality(study, p, o, md);
+}
+
+/// The heading and what was solved, how, and whether the best design is feasible.
+fn intro(p: &LayoutProblem, o: &LayoutOutcome, md: &mut Markdown) {
     md.heading("Layout optimisation: before and after");
     let targets: Vec<&str> = p.targets.iter().map(|d| d.name()).collect();
     let converged = o
@@ -255,6 +264,15 @@ pub(super) fn section(
         o.starts.len(), converged, o.in_best_basin,
         if p.feasible(&o.best) { "feasible" } else { "NOT feasible: no start met every constraint" }
     ));
+}
+
+/// Each variable as built and at the optimum, with its bounds.
+fn variables_table(
+    study: &PowertrainStudy,
+    p: &LayoutProblem,
+    o: &LayoutOutcome,
+    md: &mut Markdown,
+) {
     let mut v = Table::new(&[
         "variable", "as built", "optimum", "unit", "bounds", "on bound",
     ]);
@@ -269,6 +287,10 @@ pub(super) fn section(
         ]);
     }
     md.table(&v);
+}
+
+/// Each mode's frequency and dominant direction before and after, with the target KED.
+fn modes_table(p: &LayoutProblem, o: &LayoutOutcome, md: &mut Markdown) {
     let mut m = Table::new(&[
         "mode",
         "as built Hz",
@@ -307,6 +329,15 @@ pub(super) fn section(
         ]);
     }
     md.table(&m);
+}
+
+/// Each constraint's g before and after, its value, margin and multiplier.
+fn constraints_table(
+    study: &PowertrainStudy,
+    p: &LayoutProblem,
+    o: &LayoutOutcome,
+    md: &mut Markdown,
+) {
     let mut c = Table::new(&[
         "constraint",
         "as built (g)",
@@ -336,6 +367,10 @@ pub(super) fn section(
     }
     md.para("g = value/limit − 1 for an upper limit, 1 − value/limit for a lower one (a band's lower edge: f_low/f − 1): negative is met, 0 binds, positive is violated. The margin is the distance to the limit on the feasible side.");
     md.table(&c);
+}
+
+/// The KKT line and the variables on a bound with their multipliers.
+fn optimality(study: &PowertrainStudy, p: &LayoutProblem, o: &LayoutOutcome, md: &mut Markdown) {
     md.heading("Optimality");
     md.para(&format!(
         "Multipliers from clarabel's duals of the SLP's linear subproblem solved once more at the optimum with a trust radius of 10⁻³ (optimise::kkt, as for `optimise mounts`): each is the least target KED (as a share, 1 = 100 %) gained per unit of its limit relaxed; a bound's multiplier is per unit of its variable. {}.",
