@@ -412,6 +412,56 @@ fn bfgs_update(b: &mut [f64], s: &[f64], y: &[f64], first: bool) {
     }
 }
 
+/// Fletcher's second-order correction for [`QuasiNewtonSlp`]: a step along a curved active
+/// constraint leaves a second-order violation that the merit charges, so the ratio of actual
+/// to predicted reduction stays low and the trust radius never grows (the Maratos effect: the
+/// run creeps). The subproblem at `u` is solved once more with each constraint point's value
+/// replaced by its value at the trial point less its linear change, g(u + du) − ∇g·du, which
+/// pulls the step back onto the constraint. Returns the linearisation at the trial point (reused
+/// when that point is accepted) and the corrected point and subproblem, when the trial point
+/// has the same constraint points as `u` and the subproblem solved.
+#[allow(clippy::too_many_arguments)]
+fn second_order_correction<P: SmoothProblem>(
+    problem: &P,
+    here: &Linearisation,
+    trial: &P::Design,
+    u: &[f64],
+    du: &[f64],
+    f0: f64,
+    delta: f64,
+    rho: f64,
+    b: Option<&[f64]>,
+) -> Result<(Linearisation, Option<(Vec<f64>, Lp)>), OptimiseError> {
+    let at_trial = problem.linearise(trial)?;
+    let same = here.constraints.len() == at_trial.constraints.len()
+        && here
+            .constraints
+            .iter()
+            .zip(&at_trial.constraints)
+            .all(|(a, t)| a.len() == t.len());
+    if !same {
+        return Ok((at_trial, None));
+    }
+    let mut corrected = here.clone();
+    for (points, trial_points) in corrected.constraints.iter_mut().zip(&at_trial.constraints) {
+        for ((value, grad), (trial_value, _)) in points.iter_mut().zip(trial_points) {
+            *value = trial_value - grad.iter().zip(du).map(|(g, d)| g * d).sum::<f64>();
+        }
+    }
+    let step = match solve_qp(&corrected, u, f0, delta, Accuracy::Step, rho, b) {
+        Subproblem::Solved(lp) => {
+            let u2 = u
+                .iter()
+                .zip(&lp.du)
+                .map(|(a, d)| (a + d).clamp(0.0, 1.0))
+                .collect();
+            Some((u2, lp))
+        }
+        Subproblem::Unsolved(_) | Subproblem::Failed(_) => None,
+    };
+    Ok((at_trial, step))
+}
+
 /// The SLP loop; with `curvature` the quadratic term of [`QuasiNewtonSlp`].
 fn run<P: SmoothProblem>(
     problem: &P,
@@ -495,9 +545,25 @@ fn run<P: SmoothProblem>(
             .zip(&lp.du)
             .map(|(a, d)| (a + d).clamp(0.0, 1.0))
             .collect();
-        let en = problem.evaluate_unit(&un)?;
+        let (mut un, mut lp) = (un, lp);
+        let mut en = problem.evaluate_unit(&un)?;
         evaluations += 1;
-        let actual = here - merit_with(problem, &en, f0, rho);
+        let mut actual = here - merit_with(problem, &en, f0, rho);
+        // The linearisation at the trial point, when the correction computed it.
+        let mut trial_lin = None;
+        if curvature && actual < 0.75 * predicted {
+            let (at_trial, corrected) =
+                second_order_correction(problem, &here_lin, &en, &u, &lp.du, f0, delta, rho, b)?;
+            trial_lin = Some(at_trial);
+            if let Some((u2, lp2)) = corrected {
+                let e2 = problem.evaluate_unit(&u2)?;
+                evaluations += 1;
+                let a2 = here - merit_with(problem, &e2, f0, rho);
+                if a2 > actual {
+                    (un, lp, en, actual, trial_lin) = (u2, lp2, e2, a2, None);
+                }
+            }
+        }
         let step = lp.du.iter().fold(0.0_f64, |m, d| m.max(d.abs()));
         if actual >= 0.1 * predicted {
             if curvature {
@@ -506,6 +572,7 @@ fn run<P: SmoothProblem>(
             }
             u = un;
             e = en;
+            lin = trial_lin;
             if actual >= 0.75 * predicted && step >= 0.9 * delta {
                 delta = (2.0 * delta).min(1.0);
             }
