@@ -412,6 +412,9 @@ fn bfgs_update(b: &mut [f64], s: &[f64], y: &[f64], first: bool) {
     }
 }
 
+/// A corrected unit-cube point and the subproblem that gave it.
+type Corrected = (Vec<f64>, Lp);
+
 /// Fletcher's second-order correction for [`QuasiNewtonSlp`]: a step along a curved active
 /// constraint leaves a second-order violation that the merit charges, so the ratio of actual
 /// to predicted reduction stays low and the trust radius never grows (the Maratos effect: the
@@ -431,7 +434,7 @@ fn second_order_correction<P: SmoothProblem>(
     delta: f64,
     rho: f64,
     b: Option<&[f64]>,
-) -> Result<(Linearisation, Option<(Vec<f64>, Lp)>), OptimiseError> {
+) -> Result<(Linearisation, Option<Corrected>), OptimiseError> {
     let at_trial = problem.linearise(trial)?;
     let same = here.constraints.len() == at_trial.constraints.len()
         && here
