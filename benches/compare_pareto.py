@@ -668,11 +668,16 @@ def run_nsga2(p, budget, seed, unit2):
 
 
 def non_dominated(F):
-    keep = []
-    for i, a in enumerate(F):
-        if not any(np.all(b <= a) and np.any(b < a) for b in F):
+    """The non-dominated rows of a two-column F (both minimised), by increasing f1; of equal
+    points one is kept (they add nothing to a hypervolume)."""
+    F = np.asarray(F, dtype=float).reshape(-1, 2)
+    order = np.lexsort((F[:, 1], F[:, 0]))
+    keep, best = [], math.inf
+    for i in order:
+        if F[i, 1] < best:
             keep.append(i)
-    return F[keep] if len(F) else F
+            best = F[i, 1]
+    return F[keep]
 
 
 def hv(F, ref):

@@ -3,7 +3,7 @@
 # the Rust ε-constraint front against pymoo's NSGA-II on the same problem ported to numpy
 # (benches/compare_pareto.py), same machine, same run (issue 11, Speed).
 #
-#   benches/compare_pareto.sh                      # NSGA-II budgets: the Rust's evaluation count, 10 000
+#   benches/compare_pareto.sh                      # NSGA-II budgets: the Rust's evaluation count, 20 000
 #   BUDGETS=2300,20000 benches/compare_pareto.sh   # other budgets
 #
 # Rust walls, one run each, through the release binary with files written:
