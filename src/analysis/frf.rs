@@ -59,8 +59,6 @@ pub struct Workspace {
     x: Vec<Complex<f64>>,
     /// n × loads displacements, row-major, for the several-load path.
     many: Vec<Complex<f64>>,
-    /// Every output at one point, for [`FrfEngine::output`] on the several-load path.
-    all: Vec<Complex<f64>>,
 }
 
 /// The dynamic stiffness matrix is singular at this frequency (an undamped resonance hit
@@ -185,7 +183,6 @@ impl FrfEngine {
             a: vec![Complex::new(0.0, 0.0); self.n * self.n],
             x: vec![Complex::new(0.0, 0.0); self.n],
             many: vec![Complex::new(0.0, 0.0); self.n * self.loads.len()],
-            all: vec![Complex::new(0.0, 0.0); self.output_count()],
         }
     }
 
@@ -320,11 +317,7 @@ impl FrfEngine {
         ws: &mut Workspace,
     ) -> Result<Complex<f64>, SingularAt> {
         if !self.lockstep {
-            let mut all = std::mem::take(&mut ws.all);
-            let solved = self.outputs_general(f_hz, ws, &mut all);
-            let value = all[index];
-            ws.all = all;
-            return solved.map(|()| value);
+            return self.output_general(f_hz, index, ws);
         }
         if !self.solve_point(f_hz, ws) {
             return Err(SingularAt { frequency_hz: f_hz });

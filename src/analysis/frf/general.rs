@@ -86,17 +86,9 @@ impl FrfEngine {
         }
     }
 
-    /// Z with the series dampers, and every load's right-hand side at its amplitude (a road's
-    /// through its tyres' k*), solved on one factorisation; then every (load, output) pair
-    /// projected, plus what it reads of the moving ground. The general path: several loads,
-    /// road inputs, series dampers, force outputs.
-    pub(super) fn outputs_general(
-        &self,
-        f_hz: f64,
-        ws: &mut Workspace,
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
+    /// Z with the series dampers at `f_hz` into `ws.a`; ω.
+    #[inline(always)]
+    fn assemble_general(&self, f_hz: f64, ws: &mut Workspace) -> f64 {
         let w = omega(f_hz);
         let c = &self.damping_rows[self.band(f_hz)];
         for (k, a) in ws.a.iter_mut().enumerate() {
@@ -111,42 +103,116 @@ impl FrfEngine {
                 *a += ks * b;
             }
         }
-        for (l, load) in self.loads.iter().enumerate() {
-            let s = load.amplitude(f_hz);
-            for i in 0..n {
-                ws.many[i * nl + l] = Complex::new(load.vector[i] * s, 0.0);
-            }
-            self.ground[l].add_rhs(f_hz, |i, v| ws.many[i * nl + l] += v);
+        w
+    }
+
+    /// Load `l`'s right-hand side at its amplitude (a road's through its tyres' k*), written
+    /// through `set(i, value)`.
+    #[inline(always)]
+    fn load_rhs(&self, l: usize, f_hz: f64, mut set: impl FnMut(usize, Complex<f64>, bool)) {
+        let load = &self.loads[l];
+        let s = load.amplitude(f_hz);
+        for i in 0..self.n {
+            set(i, Complex::new(load.vector[i] * s, 0.0), false);
+        }
+        self.ground[l].add_rhs(f_hz, |i, v| set(i, v, true));
+    }
+
+    /// Probe `o` under load `l` from that load's displacements `x`: (iω)^order · cᵀx for a
+    /// motion, Σ k*·(bᵀx) for a force, plus what it reads of the moving ground.
+    #[inline(always)]
+    fn project_general(
+        &self,
+        l: usize,
+        o: usize,
+        f_hz: f64,
+        w: f64,
+        x: impl Fn(usize) -> Complex<f64>,
+    ) -> Complex<f64> {
+        let (c, order) = &self.probes[o];
+        let terms = &self.forces[o];
+        let mut y = if terms.is_empty() {
+            let y: Complex<f64> = c
+                .iter()
+                .enumerate()
+                .filter(|(_, &ci)| ci != 0.0)
+                .map(|(i, &ci)| x(i) * ci)
+                .sum();
+            y * Complex::new(0.0, w).powu(u32::from(*order))
+        } else {
+            terms
+                .iter()
+                .map(|t| {
+                    let d: Complex<f64> =
+                        t.incidence.iter().enumerate().map(|(i, &b)| x(i) * b).sum();
+                    t.connector.complex_stiffness(&t.rate, f_hz) * d
+                })
+                .sum()
+        };
+        if !self.ground[l].is_empty() {
+            y += self.ground[l].offset(o, f_hz);
+        }
+        y
+    }
+
+    /// Z with the series dampers, and every load's right-hand side at its amplitude (a road's
+    /// through its tyres' k*), solved on one factorisation; then every (load, output) pair
+    /// projected, plus what it reads of the moving ground. The general path: several loads,
+    /// road inputs, series dampers, force outputs.
+    pub(super) fn outputs_general(
+        &self,
+        f_hz: f64,
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let (n, nl, np) = (self.n, self.loads.len(), self.probes.len());
+        let w = self.assemble_general(f_hz, ws);
+        for l in 0..nl {
+            let many = &mut ws.many;
+            self.load_rhs(l, f_hz, |i, v, add| {
+                if add {
+                    many[i * nl + l] += v;
+                } else {
+                    many[i * nl + l] = v;
+                }
+            });
         }
         if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many, nl) {
             return Err(SingularAt { frequency_hz: f_hz });
         }
         for l in 0..nl {
-            let x = |i: usize| ws.many[i * nl + l];
-            for (o, ((c, order), terms)) in self.probes.iter().zip(&self.forces).enumerate() {
-                out[l * np + o] = if terms.is_empty() {
-                    let y: Complex<f64> = c
-                        .iter()
-                        .enumerate()
-                        .filter(|(_, &ci)| ci != 0.0)
-                        .map(|(i, &ci)| x(i) * ci)
-                        .sum();
-                    y * Complex::new(0.0, w).powu(u32::from(*order))
-                } else {
-                    terms
-                        .iter()
-                        .map(|t| {
-                            let d: Complex<f64> =
-                                t.incidence.iter().enumerate().map(|(i, &b)| x(i) * b).sum();
-                            t.connector.complex_stiffness(&t.rate, f_hz) * d
-                        })
-                        .sum()
-                };
-                if !self.ground[l].is_empty() {
-                    out[l * np + o] += self.ground[l].offset(o, f_hz);
-                }
+            for o in 0..np {
+                out[l * np + o] = self.project_general(l, o, f_hz, w, |i| ws.many[i * nl + l]);
             }
         }
         Ok(())
+    }
+
+    /// Output `index` alone on the general path: the same Z, only its own load's right-hand
+    /// side solved and only it projected. Each column of the several-load elimination sees
+    /// the operations of a one-column one, so this is bit-for-bit the value
+    /// [`Self::outputs_general`] gives (and about half its cost, which matters to the peak
+    /// refinement, several dozen single-output solves per peak).
+    pub(super) fn output_general(
+        &self,
+        f_hz: f64,
+        index: usize,
+        ws: &mut Workspace,
+    ) -> Result<Complex<f64>, SingularAt> {
+        let np = self.probes.len();
+        let (l, o) = (index / np, index % np);
+        let w = self.assemble_general(f_hz, ws);
+        let x = &mut ws.x;
+        self.load_rhs(l, f_hz, |i, v, add| {
+            if add {
+                x[i] += v;
+            } else {
+                x[i] = v;
+            }
+        });
+        if !crate::linalg::solve_many_in_place(self.n, &mut ws.a, &mut ws.x, 1) {
+            return Err(SingularAt { frequency_hz: f_hz });
+        }
+        Ok(self.project_general(l, o, f_hz, w, |i| ws.x[i]))
     }
 }
