@@ -144,11 +144,7 @@ pub fn run_mounts<'a>(
     if !problem.carpets.is_empty() {
         progress.stage("carpets");
     }
-    let carpets = problem
-        .carpets
-        .iter()
-        .map(|c| super::carpets::carpet(&ev, c, best, &as_built))
-        .collect::<Result<Vec<_>, _>>()?;
+    let carpets = super::carpets::carpets(&ev, &problem.carpets, best, &as_built)?;
     let pareto = match &problem.pareto {
         Some(p) => {
             progress.stage("exact front (ε-constraint)");
