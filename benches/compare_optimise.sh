@@ -5,7 +5,7 @@
 #   2. the main job through the binary (`optimise mounts studies/hillman_minx_1968.toml`),
 #      timed with hyperfine if installed (else bash `time`), best of 5; and the README's
 #      main job (`optimise mounts studies/hillman_minx_1968_shake.toml`, three load cases)
-#      on 2 and 1 threads, best of 5;
+#      on 2 and 1 threads, best of 5, wall and CPU (GNU time);
 #   3. benches/optimise_scipy.py: the same two problems in numpy, solved with SLSQP and
 #      differential evolution (seeded), compared with the Rust optimum.csv of each study;
 # then a side-by-side summary: time to optimum, ratios, objective agreement, the aims.
@@ -62,14 +62,26 @@ fi
 
 echo
 echo "== the README's main job (shake study, three load cases) through the binary, best of 5"
+# Wall and CPU (user + system) of each run from /usr/bin/time when present (GNU time), else
+# wall alone from date; the fastest run's figures are printed, with the load at the time.
 for threads in 2 1; do
+    : >"$WORK/shake_$threads.txt"
     for i in 1 2 3 4 5; do
-        s=$(date +%s.%N)
-        RAYON_NUM_THREADS=$threads "$BIN" mounts studies/hillman_minx_1968_shake.toml \
-            --out "$WORK/shake_timed" >/dev/null
-        e=$(date +%s.%N)
-        echo "$s $e" | awk '{printf "%.4f\n", $2 - $1}'
-    done | sort -n | head -1 | sed "s/^/shake main job, $threads thread(s), best of 5: /; s/$/ s/"
+        if [[ -x /usr/bin/time ]]; then
+            RAYON_NUM_THREADS=$threads /usr/bin/time -f "%e %U %S" -o "$WORK/shake_run.txt" \
+                "$BIN" mounts studies/hillman_minx_1968_shake.toml --out "$WORK/shake_timed" >/dev/null
+            cat "$WORK/shake_run.txt" >>"$WORK/shake_$threads.txt"
+        else
+            s=$(date +%s.%N)
+            RAYON_NUM_THREADS=$threads "$BIN" mounts studies/hillman_minx_1968_shake.toml \
+                --out "$WORK/shake_timed" >/dev/null
+            e=$(date +%s.%N)
+            echo "$s $e" | awk '{printf "%.4f nan nan\n", $2 - $1}' >>"$WORK/shake_$threads.txt"
+        fi
+    done
+    sort -n "$WORK/shake_$threads.txt" | head -1 | awk -v t="$threads" -v load="$(cut -d' ' -f1-3 /proc/loadavg)" \
+        '{printf "shake main job, %s thread(s), best of 5: %.2f s wall, %.2f s CPU (user %.2f + sys %.2f); load %s\n", t, $1, $2 + $3, $2, $3, load}' \
+        | tee -a "$WORK/shake_summary.txt"
 done
 
 echo
@@ -124,6 +136,9 @@ rust_evals = {
     "main job (six-DOF)": rust_sqp_evaluations(os.path.join(work, "main")),
 }
 job_mean, _ = criterion("optimise", "main_job_six_dof")
+shake_mean, _ = criterion("optimise", "main_job_shake")
+with open(os.path.join(work, "shake_2.txt")) as fh:
+    shake_wall = min(float(line.split()[0]) for line in fh if line.strip())
 
 print(f"machine: {os.environ['MODEL']}, {os.environ['CPUS']} CPUs")
 print(f"Rust, one six-DOF evaluation (objective + constraints): {ev_mean * 1e6:.1f} µs "
@@ -131,6 +146,11 @@ print(f"Rust, one six-DOF evaluation (objective + constraints): {ev_mean * 1e6:.
 print(f"Rust main job end to end: in process {job_mean:.3f} s (criterion mean); binary best "
       f"{min(times):.3f} s, mean {sum(times) / len(times):.3f} s ({how}); aim < 2 s: "
       f"{'met' if min(times) < 2 else 'NOT met'}")
+print(f"Rust README main job (shake study): in process {shake_mean:.3f} s (criterion mean); "
+      f"binary best {shake_wall:.3f} s on 2 threads; aim < 2 s: "
+      f"{'met' if shake_wall < 2 else 'NOT met'}")
+with open(os.path.join(work, "shake_summary.txt")) as fh:
+    print(fh.read(), end="")
 print()
 head = f"{'problem':20s} {'solver':24s} {'time to optimum':>16s} {'evaluations':>11s} " \
        f"{'objective':>11s} {'vs Rust':>9s} {'scipy/Rust':>10s}"

@@ -144,20 +144,23 @@ pub fn run_mounts<'a>(
     if !problem.carpets.is_empty() {
         progress.stage("carpets");
     }
-    let carpets = super::carpets::carpets(&ev, &problem.carpets, best, &as_built)?;
-    let pareto = match &problem.pareto {
-        Some(p) => {
-            progress.stage("exact front (ε-constraint)");
-            Some(super::front::front(
-                &ev,
-                p,
-                &start_points(&ev),
-                &as_built,
-                best,
-            )?)
-        }
-        None => None,
-    };
+    if problem.pareto.is_some() {
+        progress.stage("exact front (ε-constraint)");
+    }
+    // The carpets and the front are independent; the front's ε-sweep is a sequential chain
+    // (warm-started), so running it beside the carpets keeps both cores busy. Each gives
+    // the numbers it gives alone, on any thread count.
+    let (carpets, pareto) = rayon::join(
+        || super::carpets::carpets(&ev, &problem.carpets, best, &as_built),
+        || {
+            problem
+                .pareto
+                .as_ref()
+                .map(|p| super::front::front(&ev, p, &start_points(&ev), &as_built, best))
+                .transpose()
+        },
+    );
+    let (carpets, pareto) = (carpets?, pareto?);
     let objective_gradient = objective_gradient(&ev, best)?;
     let (net, case) = ev.space.apply(&best.x);
     let estimates = study
