@@ -413,6 +413,57 @@ impl FrfEngine {
         results.into_iter().collect()
     }
 
+    /// The outputs `indices` alone at all `frequencies` into `out`, point-major: output
+    /// `indices[k]` at point `i` is `out[i * indices.len() + k]`. The values are those of
+    /// [`Self::sweep_into`], bit for bit; on the general path only the loads and outputs
+    /// asked for are solved and projected (the SIMD sweeps solve everything anyway).
+    ///
+    /// # Panics
+    /// When `out.len() != frequencies.len() * indices.len()` or an index is out of range.
+    pub fn sweep_outputs_into(
+        &self,
+        frequencies: &[f64],
+        indices: &[usize],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        const CHUNK: usize = 256;
+        let (no, m) = (self.output_count(), indices.len());
+        assert_eq!(
+            out.len(),
+            frequencies.len() * m,
+            "sweep_outputs_into: length"
+        );
+        assert!(indices.iter().all(|&i| i < no), "sweep_outputs_into: index");
+        if m == 0 {
+            // Nothing to read, but a singular point is still an error.
+            let mut all = vec![Complex::new(0.0, 0.0); frequencies.len() * no];
+            return self.sweep_into(frequencies, &mut all);
+        }
+        let chunk = |fs: &[f64], out: &mut [Complex<f64>]| -> Result<(), SingularAt> {
+            if self.lockstep {
+                let mut all = vec![Complex::new(0.0, 0.0); fs.len() * no];
+                self.sweep_chunk(fs, &mut all)?;
+                for (o, h) in out.chunks_exact_mut(m).zip(all.chunks_exact(no)) {
+                    for (v, &i) in o.iter_mut().zip(indices) {
+                        *v = h[i];
+                    }
+                }
+                return Ok(());
+            }
+            let mut ws = self.workspace();
+            for (&f, o) in fs.iter().zip(out.chunks_exact_mut(m)) {
+                self.outputs_general_of(f, indices, &mut ws, o)?;
+            }
+            Ok(())
+        };
+        let results: Vec<Result<(), SingularAt>> = frequencies
+            .par_chunks(CHUNK)
+            .zip(out.par_chunks_mut(CHUNK * m))
+            .map(|(fs, out)| chunk(fs, out))
+            .collect();
+        results.into_iter().collect()
+    }
+
     /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
     fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
         #[cfg(target_arch = "x86_64")]

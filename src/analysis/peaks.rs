@@ -96,17 +96,11 @@ impl Scan<'_> {
         todo.dedup();
         let freqs: Vec<f64> = todo.iter().map(|&i| self.grid.at(i)).collect();
         let m = self.indices.len();
-        let no = self.engine.output_count();
-        let mut all = vec![Complex::new(0.0, 0.0); freqs.len() * no];
-        self.engine.sweep_into(&freqs, &mut all)?;
-        if no == 0 {
-            todo.iter().for_each(|&i| self.solved[i] = true);
-            return Ok(());
-        }
-        for (&i, h) in todo.iter().zip(all.chunks_exact(no)) {
-            for (k, &o) in self.indices.iter().enumerate() {
-                self.value[i * m + k] = h[o];
-            }
+        let mut wanted = vec![Complex::new(0.0, 0.0); freqs.len() * m];
+        self.engine
+            .sweep_outputs_into(&freqs, self.indices, &mut wanted)?;
+        for (j, &i) in todo.iter().enumerate() {
+            self.value[i * m..(i + 1) * m].copy_from_slice(&wanted[j * m..(j + 1) * m]);
             self.solved[i] = true;
         }
         Ok(())

@@ -215,4 +215,68 @@ impl FrfEngine {
         }
         Ok(self.project_general(l, o, f_hz, w, |i| ws.x[i]))
     }
+
+    /// The outputs `indices` alone on the general path into `out` (one value per index):
+    /// the same Z, only the loads they read solved (one column each) and only they
+    /// projected. Bit-for-bit the values [`Self::outputs_general`] gives them, for the
+    /// reason [`Self::output_general`] gives; the peak scans, which read a few outputs of one
+    /// load, pay for those alone.
+    pub(super) fn outputs_general_of(
+        &self,
+        f_hz: f64,
+        indices: &[usize],
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        let (n, np) = (self.n, self.probes.len());
+        let mut loads = [usize::MAX; MAX_LOADS];
+        let mut count = 0;
+        for &index in indices {
+            let l = index / np;
+            if !loads[..count].contains(&l) {
+                if count == MAX_LOADS {
+                    return self.outputs_general_each(f_hz, indices, ws, out);
+                }
+                loads[count] = l;
+                count += 1;
+            }
+        }
+        let w = self.assemble_general(f_hz, ws);
+        for (column, &l) in loads[..count].iter().enumerate() {
+            let many = &mut ws.many;
+            self.load_rhs(l, f_hz, |i, v, add| {
+                if add {
+                    many[i * count + column] += v;
+                } else {
+                    many[i * count + column] = v;
+                }
+            });
+        }
+        if !crate::linalg::solve_many_in_place(n, &mut ws.a, &mut ws.many[..n * count], count) {
+            return Err(SingularAt { frequency_hz: f_hz });
+        }
+        for (o, &index) in out.iter_mut().zip(indices) {
+            let (l, p) = (index / np, index % np);
+            let column = loads[..count].iter().position(|&m| m == l).unwrap_or(0);
+            *o = self.project_general(l, p, f_hz, w, |i| ws.many[i * count + column]);
+        }
+        Ok(())
+    }
+
+    /// [`Self::outputs_general_of`] one output at a time (more loads than it holds at once).
+    fn outputs_general_each(
+        &self,
+        f_hz: f64,
+        indices: &[usize],
+        ws: &mut Workspace,
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        for (o, &index) in out.iter_mut().zip(indices) {
+            *o = self.output_general(f_hz, index, ws)?;
+        }
+        Ok(())
+    }
 }
+
+/// Loads [`FrfEngine::outputs_general_of`] solves together (a stack array, no allocation).
+const MAX_LOADS: usize = 8;
