@@ -5,7 +5,7 @@
 use crate::optimise::evaluate::Evaluation;
 use crate::optimise::problem::MeasureKind;
 use crate::report::markdown::Markdown;
-use crate::report::table::{num, sig, Table};
+use crate::report::table::{labelled, num, sig, unit_cell, Table};
 use crate::report::Artifacts;
 
 use super::super::JobError;
@@ -92,7 +92,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         super::optimality::console_text(r, &obj_unit)
     ) + &robust_console;
     if let Some(f) = &r.pareto {
-        out.console.push_str(&super::views::front_console(f));
+        out.console.push_str(&super::views::front_console(r, f));
     }
     if super::relax::wanted(r.problem) {
         out.console.push_str(&super::verdict::console(r, &obj_unit));
@@ -133,19 +133,14 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         "multiplier",
         "multiplier_unit",
     ]);
-    let blank = || vec![String::new(); 3];
-    let row = |t: &mut Table, mut cells: Vec<String>, extra: Vec<String>| {
-        cells.extend(extra);
-        t.push(cells);
-    };
     for (i, (v, x)) in r.problem.variables.iter().zip(&best.x).enumerate() {
-        row(
+        push_row(
             &mut t,
             vec![v.name.clone(), num(*x), v.unit.clone()],
             super::optimality::variable_columns(r, i),
         );
     }
-    row(
+    push_row(
         &mut t,
         vec![
             "objective".into(),
@@ -154,7 +149,7 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         ],
         blank(),
     );
-    row(
+    push_row(
         &mut t,
         vec![
             "objective_frequency_hz".into(),
@@ -163,6 +158,25 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         ],
         blank(),
     );
+    constraint_rows(r, obj_unit, &mut t);
+    estimate_and_status_rows(r, obj_unit, &mut t);
+    t
+}
+
+/// optimum.csv's empty at_bound, multiplier and multiplier_unit cells.
+fn blank() -> Vec<String> {
+    vec![String::new(); 3]
+}
+
+/// A row of optimum.csv: name, value, unit, then the added columns.
+fn push_row(t: &mut Table, mut cells: Vec<String>, extra: Vec<String>) {
+    cells.extend(extra);
+    t.push(cells);
+}
+
+/// optimum.csv's rows of each constraint: its value (with multiplier) and its margin.
+fn constraint_rows(r: &MountsRun, obj_unit: &str, t: &mut Table) {
+    let best = r.best();
     for (i, (c, v)) in r
         .problem
         .constraints
@@ -171,20 +185,26 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         .enumerate()
     {
         let unit = constraint_unit(r.study, &c.kind);
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![c.name.clone(), num(v.value), unit.clone()],
             super::optimality::constraint_columns(r, obj_unit, i),
         );
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![format!("{}.margin", c.name), num(v.margin), unit],
             blank(),
         );
     }
+}
+
+/// optimum.csv's rows of the decoupled estimates, feasibility, convergence, KKT residual and
+/// the multi-start's basin count.
+fn estimate_and_status_rows(r: &MountsRun, obj_unit: &str, t: &mut Table) {
+    let best = r.best();
     for d in &r.estimates {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 format!("{}.damping_factor", d.name),
                 num(d.damping_factor),
@@ -192,8 +212,8 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             ],
             blank(),
         );
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 format!("{}.frequency_hz", d.name),
                 num(d.frequency_hz),
@@ -202,13 +222,13 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             blank(),
         );
     }
-    row(
-        &mut t,
+    push_row(
+        t,
         vec!["feasible".into(), bool_cell(best.feasible()), "bool".into()],
         blank(),
     );
-    row(
-        &mut t,
+    push_row(
+        t,
         vec![
             "converged".into(),
             bool_cell(r.best_run().outcome.converged()),
@@ -217,15 +237,15 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         blank(),
     );
     if let Some(k) = &r.kkt {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec!["kkt_residual".into(), num(k.residual), obj_unit.to_string()],
             blank(),
         );
     }
     if let Some(ms) = &r.multistart {
-        row(
-            &mut t,
+        push_row(
+            t,
             vec![
                 "starts_in_best_basin".into(),
                 ms.in_best_basin.to_string(),
@@ -234,7 +254,6 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
             blank(),
         );
     }
-    t
 }
 
 fn history_csv(r: &MountsRun) -> Table {
@@ -274,6 +293,10 @@ fn generated_by(r: &MountsRun) -> String {
 
 fn variables_table(r: &MountsRun) -> Table {
     let (best, as_built) = (r.best(), &r.as_built);
+    let gradient = format!(
+        "∂objective/∂x ({} per the variable's unit)",
+        objective_unit(r)
+    );
     let mut t = Table::new(&[
         "variable",
         "lower",
@@ -281,7 +304,7 @@ fn variables_table(r: &MountsRun) -> Table {
         "as built",
         "optimum",
         "unit",
-        "∂objective/∂x",
+        &gradient,
         "elasticity",
         "bound",
     ]);
@@ -294,7 +317,7 @@ fn variables_table(r: &MountsRun) -> Table {
             num(v.upper),
             sig(as_built.x[i], 4),
             sig(best.x[i], 4),
-            v.unit.clone(),
+            unit_cell(&v.unit),
             sig(dfdx, 3),
             sig(el, 3),
             super::optimality::bound_text(r, i).into(),
@@ -352,7 +375,7 @@ fn constraints_table(r: &MountsRun) -> Table {
     {
         let active = b.normalised.abs() <= ACTIVE_TOLERANCE;
         t.push(vec![
-            format!("{} ({})", c.name, constraint_unit(r.study, &c.kind)),
+            labelled(&c.name, &constraint_unit(r.study, &c.kind)),
             sig(a.value, 4),
             sig(b.value, 4),
             sig(b.margin, 3),
@@ -363,7 +386,7 @@ fn constraints_table(r: &MountsRun) -> Table {
             } else {
                 String::new()
             },
-            super::optimality::multiplier(r, i).map_or("n/a".into(), |m| sig(m, 3)),
+            super::optimality::multiplier_text(r, i),
             super::optimality::multiplier_unit(r, &obj_unit, i),
         ]);
     }
@@ -371,13 +394,14 @@ fn constraints_table(r: &MountsRun) -> Table {
 }
 
 fn solvers_table(r: &MountsRun) -> Table {
+    let variables = super::optimality::variables_header(r);
     let mut t = Table::new(&[
         "solver",
         "objective",
         "evaluations",
         "converged",
         "feasible",
-        "variables",
+        &variables,
         "termination",
     ]);
     for s in r.solvers() {
