@@ -14,8 +14,9 @@
 //!   SLP, Nelder–Mead cross-check, 25 × 25 carpet, 5⁴ Pareto sample, the `[robust]` worst
 //!   case and its two 10 000-sample Monte Carlo checks, report — in memory.
 //! * `robust/worst_case_4`: the study's robust optimisation alone — worst case over its 4
-//!   scattered parameters (16 corners + inner search per design), multi-start SLP from the
-//!   main job's 16 starts; no Monte Carlo.
+//!   scattered parameters: the corners-only multi-start SLP from the main job's 16 starts,
+//!   then the polish on the full worst case (16 corners + inner search per design) from its
+//!   distinct end points (`optimise::robust::search`); no Monte Carlo.
 //! * `robust/monte_carlo_10000`: one 10 000-sample Monte Carlo check at the start point.
 //! * `optimise/main_job_shake`: `mounts` end to end on the README's main study
 //!   (`studies/hillman_minx_1968_shake.toml`: six variables, three load cases — tyre force,
@@ -93,8 +94,9 @@ fn benches(c: &mut Criterion) {
 
 /// The six-DOF study's `[robust]` worst case alone, and one Monte Carlo check.
 fn robust_benches(c: &mut Criterion) {
-    use shake::optimise::multistart::{latin_hypercube, multistart, StartKind};
+    use shake::optimise::multistart::{latin_hypercube, StartKind};
     use shake::optimise::robust::frf::UncertainFrf;
+    use shake::optimise::robust::search::robust_optimum;
     use shake::optimise::robust::{monte_carlo, Robust, MONTE_CARLO_SAMPLES};
     use shake::optimise::sqp::Slp;
 
@@ -147,7 +149,7 @@ fn robust_benches(c: &mut Criterion) {
                 settings.formulation.clone(),
             )
             .expect("the worst case builds");
-            multistart(&robust, &slp, black_box(starts.clone())).expect("the robust SLP runs")
+            robust_optimum(&robust, &slp, black_box(starts.clone())).expect("the robust SLP runs")
         })
     });
     g.bench_function("monte_carlo_10000", |b| {

@@ -521,4 +521,41 @@ fn the_shipped_robust_optimum_meets_its_stated_reliability_identically_on_one_an
         .and_then(|v| v.parse().ok())
         .unwrap();
     assert!(nominal < 0.9, "nominal optimum's reliability {nominal}");
+    // The robust optimum's optimality (issue 11 item 2): added columns, a positive multiplier
+    // on the binding front travel limit, none on the slack ones, the bound flags, the KKT row.
+    assert!(one.starts_with(
+        "name,statistic,nominal_optimum,robust_optimum,unit,at_bound,multiplier,multiplier_unit\n"
+    ));
+    let columns = |name: &str, stat: &str| -> Vec<String> {
+        one.lines()
+            .map(|l| l.split(',').map(String::from).collect::<Vec<_>>())
+            .find(|c| c[0] == name && c[1] == stat)
+            .unwrap_or_else(|| panic!("no row {name},{stat}"))
+    };
+    let multiplier = |name: &str| -> f64 { columns(name, "worst_case")[6].parse().unwrap() };
+    let front = "engine_travel.engine_mount_front";
+    assert!(
+        cell(front, "worst_case").abs() <= 1e-6,
+        "the front travel binds"
+    );
+    assert!(
+        multiplier(front) > 0.0,
+        "{:?}",
+        columns(front, "worst_case")
+    );
+    assert_eq!(columns(front, "worst_case")[7], "(in/s²)/lbf per in");
+    for slack in ["engine_travel.engine_mount_rear", "engine_isolation"] {
+        assert!(cell(slack, "worst_case") < -1e-3, "{slack} is slack");
+        assert!(
+            multiplier(slack).abs() < 1e-9,
+            "{slack}: {}",
+            multiplier(slack)
+        );
+    }
+    // Robust value in the limit's units: the front travel sits on its 0.03 in.
+    assert!((cell(front, "robust_value") - 0.03).abs() < 1e-9);
+    let damping = columns("suspension_damping_factor", "value");
+    assert_eq!(damping[5], "lower", "{damping:?}");
+    assert!(cell("optimality", "kkt_residual").is_finite());
+    assert_eq!(columns("optimality", "converged")[3], "1");
 }

@@ -17,6 +17,7 @@ mod quantities;
 pub mod relax;
 mod render;
 pub mod robust;
+mod robust_optimality;
 pub mod run;
 pub mod verdict;
 mod views;

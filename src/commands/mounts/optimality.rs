@@ -59,7 +59,7 @@ pub fn bound_text(r: &MountsRun, i: usize) -> &'static str {
 
 /// A constraint's limit in its own units: the g = value/limit − 1 (upper) or 1 − value/limit
 /// (lower) normalisation that reproduces its normalised value.
-fn limit_of(c: &ConstraintValue) -> f64 {
+pub fn limit_of(c: &ConstraintValue) -> f64 {
     let upper = c.value + c.margin;
     if ((c.value / upper - 1.0) - c.normalised).abs() <= 1e-9 * (1.0 + c.normalised.abs()) {
         upper

@@ -1,6 +1,6 @@
 //! `[robust]` in `optimise mounts`: the robust optimum beside the nominal one and the Monte
-//! Carlo check of both. [`run`] computes a typed [`RobustRun`] (multi-start SLP on the
-//! robust formulation of [`crate::optimise::robust`], the same starts as the main solver);
+//! Carlo check of both. [`run`] computes a typed [`RobustRun`] (the robust optimum of
+//! [`crate::optimise::robust::search`] from the main solver's starts);
 //! [`render`] writes robust.csv, the report's "Robust design" section and the stdout table.
 //!
 //! robust.csv columns: `name, statistic, nominal_optimum, robust_optimum, unit`. Variables
@@ -8,11 +8,18 @@
 //! at nominal), the formulation's robust value (`worst_case` or `mean_plus_k_sigma`) and the
 //! Monte Carlo rows `mc_mean`, `mc_sigma`, `mc_p05`, `mc_p95`; each constraint also has
 //! `mc_reliability` (fraction of draws with g ≤ 0) and `stated_reliability`. Constraints are
-//! normalised, g = value/limit − 1 (≤ 0 is feasible).
+//! normalised, g = value/limit − 1 (≤ 0 is feasible). Added columns `at_bound, multiplier,
+//! multiplier_unit` state the robust optimum's optimality ([`super::robust_optimality`]): a
+//! variable's bound and bound multiplier on its `value` row, a constraint's Lagrange
+//! multiplier on its robust row; each constraint's robust value and margin in its own units
+//! are the rows `robust_value` and `robust_margin`, and `optimality` rows give the KKT
+//! residual and whether the robust SLP converged.
 
 use crate::optimise::evaluate::Evaluator;
-use crate::optimise::multistart::{multistart, MultiStart, StartKind};
+use crate::optimise::kkt::{kkt, Kkt};
+use crate::optimise::multistart::StartKind;
 use crate::optimise::robust::frf::{FrfScenario, UncertainFrf};
+use crate::optimise::robust::search::{robust_optimum, RobustSearch};
 use crate::optimise::robust::{
     monte_carlo, Formulation, MonteCarlo, ParameterTarget, Robust, RobustDesign, RobustSettings,
     Scatter, Spread, MONTE_CARLO_SAMPLES,
@@ -24,6 +31,7 @@ use crate::report::table::{num, sig, Table};
 use crate::report::Artifacts;
 
 use super::super::JobError;
+use super::robust_optimality as optimality;
 use crate::optimise::problem::Problem;
 use crate::study::Study;
 
@@ -46,8 +54,8 @@ pub type Design = RobustDesign<FrfScenario>;
 pub struct RobustRun {
     /// The settings.
     pub settings: RobustSettings,
-    /// Every start of the robust SLP.
-    pub multistart: MultiStart<Design>,
+    /// The robust SLP's screening and polish.
+    pub search: RobustSearch<FrfScenario>,
     /// The robust formulation at the nominal optimum.
     pub at_nominal: Design,
     /// The nominal problem (θ = 1) at the robust optimum.
@@ -58,12 +66,15 @@ pub struct RobustRun {
     pub mc_robust: MonteCarlo,
     /// The reliability the formulation states per constraint.
     pub stated_reliability: f64,
+    /// Multipliers and KKT residual of the robust problem at the robust optimum (`None` when
+    /// clarabel returns no solution of the multiplier LP).
+    pub kkt: Option<Kkt>,
 }
 
 impl RobustRun {
     /// The robust optimum.
     pub fn best(&self) -> &Design {
-        &self.multistart.best_outcome.best
+        self.search.best()
     }
 }
 
@@ -93,23 +104,29 @@ pub fn run(
         tolerance: method.tolerance,
         max_iterations: method.max_iterations,
     };
-    let ms = multistart(&robust, &slp, starts)?;
     let u_nominal = ev.space.to_unit(&nominal.x);
-    let at_nominal = robust.evaluate_unit(&u_nominal)?;
-    let u_robust = ms.best_outcome.best.u.clone();
-    let nominal_at_robust = ev.evaluate(&ev.space.to_physical(&u_robust))?;
     let params = settings.uncertain();
     let seed = settings.check_seed;
-    let mc_nominal = monte_carlo(&uncertain, &u_nominal, &params, MONTE_CARLO_SAMPLES, seed)?;
+    // The nominal optimum's check does not wait for the robust one: both at once.
+    let (search, mc_nominal) = rayon::join(
+        || robust_optimum(&robust, &slp, starts),
+        || monte_carlo(&uncertain, &u_nominal, &params, MONTE_CARLO_SAMPLES, seed),
+    );
+    let (search, mc_nominal) = (search?, mc_nominal?);
+    let kkt = kkt(&robust, search.best())?;
+    let at_nominal = robust.evaluate_unit(&u_nominal)?;
+    let u_robust = search.best().u.clone();
+    let nominal_at_robust = ev.evaluate(&ev.space.to_physical(&u_robust))?;
     let mc_robust = monte_carlo(&uncertain, &u_robust, &params, MONTE_CARLO_SAMPLES, seed)?;
     Ok(RobustRun {
         settings: settings.clone(),
         stated_reliability: robust.stated_reliability(),
-        multistart: ms,
+        search,
         at_nominal,
         nominal_at_robust,
         mc_nominal,
         mc_robust,
+        kkt,
     })
 }
 
@@ -144,6 +161,38 @@ fn formulation_text(rr: &RobustRun) -> String {
     }
 }
 
+/// How the robust optimum was found: the screening and the polish.
+fn search_text(rr: &RobustRun) -> String {
+    let s = &rr.search.screening;
+    match &rr.search.polish {
+        None => format!(
+            "The robust optimum is the best of a multi-start SLP ({} starts, {} of them in the \
+             best basin, {} robust designs evaluated) on the robust problem, whose values at a \
+             design are the functions' robust values.",
+            s.runs.len(),
+            s.in_best_basin,
+            s.evaluations()
+        ),
+        Some(p) => format!(
+            "The robust optimum is found in two phases: a multi-start SLP on the worst case over \
+             the {} corners alone (starts: {}; in the best basin: {}; design evaluations: {}), \
+             then the SLP on the full worst case (corners plus the inner search) from the \
+             screening's distinct end points (end points: {}; design evaluations: {}); the best \
+             of the latter is the robust optimum. \
+             The corners alone give a lower bound of the full worst case (equal where every \
+             function is monotone in θ over the box); only fully evaluated designs compete. Both \
+             phases linearise in epigraph form: every scenario's points are rows of the minimax \
+             LP.",
+            1usize << rr.settings.parameters.len(),
+            s.runs.len(),
+            s.in_best_basin,
+            s.evaluations(),
+            p.runs.len(),
+            p.evaluations()
+        ),
+    }
+}
+
 fn scatter_text(s: &Scatter) -> String {
     match s {
         Scatter::Uniform { half_width } => format!("uniform ±{} %", sig(half_width * 100.0, 4)),
@@ -165,89 +214,101 @@ fn target_text(r: &Nominal, t: &ParameterTarget) -> String {
     }
 }
 
-/// The rows of robust.csv: (name, statistic, nominal optimum, robust optimum, unit).
-fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<[String; 5]> {
+/// One robust.csv row: name, statistic, nominal optimum, robust optimum, unit, and the added
+/// columns at_bound, multiplier, multiplier_unit (empty unless given).
+fn push(out: &mut Vec<Vec<String>>, name: &str, s: &str, a: f64, b: f64, unit: &str) {
+    out.push(vec![name.into(), s.into(), num(a), num(b), unit.into()]);
+    out.last_mut()
+        .expect("just pushed")
+        .extend([String::new(), String::new(), String::new()]);
+}
+
+/// The added columns of the last row.
+fn added(out: &mut [Vec<String>], columns: [String; 3]) {
+    if let Some(row) = out.last_mut() {
+        row.truncate(5);
+        row.extend(columns);
+    }
+}
+
+/// The Monte Carlo rows of one function.
+fn spread(out: &mut Vec<Vec<String>>, name: &str, a: &Spread, b: &Spread, unit: &str) {
+    push(out, name, "mc_mean", a.mean, b.mean, unit);
+    push(out, name, "mc_sigma", a.sigma, b.sigma, unit);
+    push(out, name, "mc_p05", a.p05, b.p05, unit);
+    push(out, name, "mc_p95", a.p95, b.p95, unit);
+}
+
+/// The rows of robust.csv (see the module's doc).
+fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<Vec<String>> {
     let best = rr.best();
     let stat = statistic(&rr.settings.formulation);
     let nominal = r.best;
     let mut out = Vec::new();
-    let mut row = |name: &str, s: &str, a: f64, b: f64, unit: &str| {
-        out.push([name.into(), s.into(), num(a), num(b), unit.into()]);
-    };
     let xr = &rr.nominal_at_robust.x;
     for (i, v) in r.problem.variables.iter().enumerate() {
-        row(&v.name, "value", nominal.x[i], xr[i], &v.unit);
+        push(&mut out, &v.name, "value", nominal.x[i], xr[i], &v.unit);
+        added(&mut out, optimality::variable_columns(rr, obj_unit, i));
     }
-    let spread = |row: &mut dyn FnMut(&str, &str, f64, f64, &str),
-                  name: &str,
-                  a: &Spread,
-                  b: &Spread,
-                  unit: &str| {
-        row(name, "mc_mean", a.mean, b.mean, unit);
-        row(name, "mc_sigma", a.sigma, b.sigma, unit);
-        row(name, "mc_p05", a.p05, b.p05, unit);
-        row(name, "mc_p95", a.p95, b.p95, unit);
-    };
     let (mn, mr) = (&rr.mc_nominal, &rr.mc_robust);
-    row(
-        "objective",
+    let (o, u) = ("objective", obj_unit);
+    let at_robust = &rr.nominal_at_robust;
+    push(
+        &mut out,
+        o,
         "nominal_parameters",
         nominal.objective.value,
-        rr.nominal_at_robust.objective.value,
-        obj_unit,
+        at_robust.objective.value,
+        u,
     );
-    row(
-        "objective",
-        stat,
-        rr.at_nominal.objective.value(),
-        best.objective.value(),
-        obj_unit,
-    );
-    spread(
-        &mut row,
-        "objective",
-        &mn.objective,
-        &mr.objective,
-        obj_unit,
-    );
+    let (a, b) = (rr.at_nominal.objective.value(), best.objective.value());
+    push(&mut out, o, stat, a, b, u);
+    spread(&mut out, o, &mn.objective, &mr.objective, u);
     let g = "1 (g = value/limit − 1)";
     for (i, c) in r.problem.constraints.iter().enumerate() {
-        row(
-            &c.name,
-            "nominal_parameters",
+        let n = &c.name;
+        let (a, b) = (
             nominal.constraints[i].normalised,
-            rr.nominal_at_robust.constraints[i].normalised,
-            g,
+            at_robust.constraints[i].normalised,
         );
-        row(
-            &c.name,
-            stat,
+        push(&mut out, n, "nominal_parameters", a, b, g);
+        let (a, b) = (
             rr.at_nominal.constraints[i].value(),
             best.constraints[i].value(),
-            g,
         );
-        spread(
-            &mut row,
-            &c.name,
-            &mn.constraints[i].1,
-            &mr.constraints[i].1,
-            g,
-        );
-        row(
-            &c.name,
-            "mc_reliability",
-            mn.constraints[i].0,
-            mr.constraints[i].0,
-            "1",
-        );
-        row(
-            &c.name,
-            "stated_reliability",
-            rr.stated_reliability,
-            rr.stated_reliability,
-            "1",
+        push(&mut out, n, stat, a, b, g);
+        added(&mut out, optimality::constraint_columns(r, rr, obj_unit, i));
+        let unit = super::optimality::constraint_unit(r.study, &c.kind);
+        let ((va, ma), (vb, mb)) = (optimality::in_units(r, i, a), optimality::in_units(r, i, b));
+        push(&mut out, n, "robust_value", va, vb, &unit);
+        push(&mut out, n, "robust_margin", ma, mb, &unit);
+        spread(&mut out, n, &mn.constraints[i].1, &mr.constraints[i].1, g);
+        let (a, b) = (mn.constraints[i].0, mr.constraints[i].0);
+        push(&mut out, n, "mc_reliability", a, b, "1");
+        let sr = rr.stated_reliability;
+        push(&mut out, n, "stated_reliability", sr, sr, "1");
+    }
+    if let Some(k) = &rr.kkt {
+        let unit = optimality::bound_multiplier_unit(obj_unit);
+        push(
+            &mut out,
+            "optimality",
+            "kkt_residual",
+            f64::NAN,
+            k.residual,
+            &unit,
         );
     }
+    let converged = rr.search.best_outcome().converged();
+    push(
+        &mut out,
+        "optimality",
+        "converged",
+        f64::NAN,
+        f64::NAN,
+        "bool",
+    );
+    out.last_mut().expect("just pushed")[3] = if converged { "1" } else { "0" }.into();
     out
 }
 
@@ -266,6 +327,9 @@ pub fn render(
         "nominal_optimum",
         "robust_optimum",
         "unit",
+        "at_bound",
+        "multiplier",
+        "multiplier_unit",
     ]);
     let mut side = Table::new(&[
         "quantity",
@@ -275,7 +339,7 @@ pub fn render(
         "unit",
     ]);
     for row in &rows {
-        csv.push(row.to_vec());
+        csv.push(row.clone());
         let cell = |s: &str| s.parse::<f64>().map_or(s.to_string(), |x| sig(x, 5));
         side.push(vec![
             row[0].clone(),
@@ -288,14 +352,10 @@ pub fn render(
     out.file("robust.csv", csv.to_csv());
     md.heading("Robust design");
     md.para(&format!(
-        "Formulation: {}. The robust optimum is the best of a multi-start SLP ({} starts, {} of \
-         them in the best basin) on the robust problem, whose values at a design are the \
-         functions' robust values (the scenarios' epigraph for the worst case). The Monte Carlo \
-         check draws {} fresh samples (seed {}, plain random, the parameters' own \
-         distributions, not truncated to the box) at both optima.",
+        "Formulation: {}. {} The Monte Carlo check draws {} fresh samples (seed {}, plain \
+         random, the parameters' own distributions, not truncated to the box) at both optima.",
         formulation_text(rr),
-        rr.multistart.runs.len(),
-        rr.multistart.in_best_basin,
+        search_text(rr),
         rr.mc_robust.samples,
         rr.mc_robust.seed
     ));
@@ -315,22 +375,29 @@ pub fn render(
     md.table(&pt);
     md.para("Nominal and robust optimum side by side (constraints as g = value/limit − 1: ≤ 0 is feasible; `mc` rows from the Monte Carlo check):");
     md.table(&side);
+    optimality::section(r, rr, obj_unit, md);
     if !rr.best().constraints.iter().all(|c| c.value() <= 1e-9) {
         md.para("**The robust optimum violates a robust constraint: no design meets the limits under this scatter.**");
         out.warnings
             .push("robust design: no design meets every robust constraint".into());
     }
-    console(r, rr)
+    console(r, rr, obj_unit)
 }
 
-fn console(r: &Nominal, rr: &RobustRun) -> String {
+fn console(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> String {
     let best = rr.best();
-    let mut t = Table::new(&["robust", "nominal optimum", "robust optimum"]);
+    let mut t = Table::new(&["robust", "nominal optimum", "robust optimum", "bound"]);
     for (i, v) in r.problem.variables.iter().enumerate() {
+        let bound = optimality::bound_word(rr, i);
         t.push(vec![
             v.name.clone(),
             sig(r.best.x[i], 4),
             sig(rr.nominal_at_robust.x[i], 4),
+            if bound.is_empty() {
+                String::new()
+            } else {
+                format!("at {bound} bound")
+            },
         ]);
     }
     let stat = statistic(&rr.settings.formulation).replace('_', " ");
@@ -338,6 +405,7 @@ fn console(r: &Nominal, rr: &RobustRun) -> String {
         format!("objective, {stat}"),
         sig(rr.at_nominal.objective.value(), 5),
         sig(best.objective.value(), 5),
+        String::new(),
     ]);
     t.push(vec![
         "objective, MC mean ± σ".into(),
@@ -351,20 +419,29 @@ fn console(r: &Nominal, rr: &RobustRun) -> String {
             sig(rr.mc_robust.objective.mean, 4),
             sig(rr.mc_robust.objective.sigma, 2)
         ),
+        String::new(),
     ]);
     for (i, c) in r.problem.constraints.iter().enumerate() {
         t.push(vec![
             format!("{}, MC reliability", c.name),
             sig(rr.mc_nominal.constraints[i].0, 4),
             sig(rr.mc_robust.constraints[i].0, 4),
+            String::new(),
         ]);
     }
+    let constraints = if r.problem.constraints.is_empty() {
+        String::new()
+    } else {
+        optimality::constraints_table(r, rr, obj_unit).to_text()
+    };
     format!(
-        "\nrobust design ({} of {} parameters; stated reliability {}; {} Monte Carlo samples):\n{}",
+        "\nrobust design ({} of {} parameters; stated reliability {}; {} Monte Carlo samples):\n{}{}{}\n",
         statistic(&rr.settings.formulation),
         rr.settings.parameters.len(),
         sig(rr.stated_reliability, 5),
         rr.mc_robust.samples,
-        t.to_text()
+        t.to_text(),
+        constraints,
+        optimality::summary_line(rr, obj_unit)
     )
 }

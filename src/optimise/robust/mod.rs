@@ -23,6 +23,10 @@
 //!   of its points (a minimax objective); its gradient is the active point's, so the sum is
 //!   smooth wherever no sample's active point switches (a subgradient where one does).
 //!
+//! [`search::robust_optimum`] finds the robust optimum: for a worst case a multi-start on
+//! the corners alone ([`Robust::corners_only`]) and a polish of its distinct end points on
+//! the full formulation; for mean + k·σ one multi-start.
+//!
 //! [`monte_carlo`] checks a design with fresh plain random samples: each constraint's
 //! achieved reliability and the objective's mean, σ and 5/95 % percentiles. Samples are
 //! drawn in order from one seeded generator before any evaluation and evaluated with rayon
@@ -34,6 +38,7 @@
 pub mod frf;
 mod monte_carlo;
 pub mod normal;
+pub mod search;
 pub mod settings;
 
 use std::collections::HashMap;
@@ -72,6 +77,16 @@ pub trait UncertainProblem: Sync {
 
     /// The design at unit-cube point `u` with parameters `theta`.
     fn evaluate(&self, u: &[f64], theta: &[f64]) -> Result<Self::Design, OptimiseError>;
+
+    /// The designs at `u` for each of `thetas`, in order: exactly what [`Self::evaluate`]
+    /// gives one by one (a problem may share set-up work between the samples of a batch).
+    fn evaluate_batch(
+        &self,
+        u: &[f64],
+        thetas: &[Vec<f64>],
+    ) -> Result<Vec<Self::Design>, OptimiseError> {
+        thetas.iter().map(|t| self.evaluate(u, t)).collect()
+    }
 
     /// Objective value (the max of its points for a minimax objective).
     fn objective(&self, design: &Self::Design) -> f64;
@@ -145,6 +160,8 @@ pub struct Robust<'p, P> {
     pub formulation: Formulation,
     /// The fixed scenarios: the box corners or the samples.
     fixed: Vec<Vec<f64>>,
+    /// Whether a worst case runs its inner search (off: the corners alone).
+    inner_search: bool,
 }
 
 /// The 2ⁿ corners of a box, the first coordinate fastest.
@@ -220,7 +237,26 @@ impl<'p, P: UncertainProblem> Robust<'p, P> {
             parameters,
             formulation,
             fixed,
+            inner_search: true,
         })
+    }
+
+    /// The same formulation without the worst case's inner search: the max over the 2ⁿ
+    /// corners alone, a lower bound of the full worst case and equal to it wherever every
+    /// function is monotone in each θ over the box (for mean + k·σ the same formulation).
+    pub fn corners_only(&self) -> Self {
+        Robust {
+            problem: self.problem,
+            parameters: self.parameters.clone(),
+            formulation: self.formulation.clone(),
+            fixed: self.fixed.clone(),
+            inner_search: false,
+        }
+    }
+
+    /// True when a worst case runs its inner search (see [`Self::corners_only`]).
+    pub fn has_inner_search(&self) -> bool {
+        self.inner_search && matches!(self.formulation, Formulation::WorstCase { .. })
     }
 
     /// The fixed scenarios (corners or samples).
@@ -395,7 +431,7 @@ impl<P: UncertainProblem> SmoothProblem for Robust<'_, P> {
     fn evaluate_unit(&self, u: &[f64]) -> Result<Self::Design, OptimiseError> {
         let u: Vec<f64> = u.iter().map(|v| v.clamp(0.0, 1.0)).collect();
         let mut scenarios = self.evaluate_all(&u, self.fixed.clone())?;
-        if let Formulation::WorstCase { .. } = self.formulation {
+        if self.has_inner_search() {
             self.inner_search(&u, &mut scenarios)?;
         }
         let (objective, constraints) = self.robust_values(&scenarios);

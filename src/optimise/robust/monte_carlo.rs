@@ -1,6 +1,8 @@
 //! The Monte Carlo check of a design: fresh plain random samples of the parameters (drawn in
-//! order from one seeded generator before any evaluation), evaluated with rayon into their
-//! own slots — the same numbers on any thread count — and summarised per function.
+//! order from one seeded generator before any evaluation), evaluated with rayon in batches of
+//! [`BATCH`] ([`UncertainProblem::evaluate_batch`]: a sample's values do not depend on its
+//! batch) into their own slots — the same numbers on any thread count — and summarised per
+//! function.
 //!
 //! Neighbours: any [`UncertainProblem`]; [`super::moments`] for mean and σ.
 
@@ -10,6 +12,9 @@ use rayon::prelude::*;
 
 use super::{moments, UncertainParameter, UncertainProblem};
 use crate::optimise::OptimiseError;
+
+/// Samples per rayon task of the Monte Carlo check (10 000 samples: 157 tasks).
+pub const BATCH: usize = 64;
 
 /// `count` plain random samples of `parameters` from `seed`, drawn in order.
 pub fn random_samples(parameters: &[UncertainParameter], count: usize, seed: u64) -> Vec<Vec<f64>> {
@@ -86,13 +91,17 @@ pub fn monte_carlo<P: UncertainProblem>(
     seed: u64,
 ) -> Result<MonteCarlo, OptimiseError> {
     let thetas = random_samples(parameters, samples.max(1), seed);
-    let values: Vec<(f64, Vec<f64>)> = thetas
-        .par_iter()
-        .map(|t| {
-            let d = problem.evaluate(u, t)?;
-            Ok((problem.objective(&d), problem.constraints(&d)))
+    let batches: Vec<Vec<(f64, Vec<f64>)>> = thetas
+        .par_chunks(BATCH)
+        .map(|batch| {
+            let designs = problem.evaluate_batch(u, batch)?;
+            Ok(designs
+                .iter()
+                .map(|d| (problem.objective(d), problem.constraints(d)))
+                .collect())
         })
         .collect::<Result<_, OptimiseError>>()?;
+    let values: Vec<(f64, Vec<f64>)> = batches.into_iter().flatten().collect();
     let objective: Vec<f64> = values.iter().map(|v| v.0).collect();
     let m = values[0].1.len();
     let constraints = (0..m)

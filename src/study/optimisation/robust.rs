@@ -506,6 +506,8 @@ impl Context<'_> {
             }
             parameters.push(param);
         }
+        // check_seed = seed + 1, so the check never redraws the optimisation's samples; a worst
+        // case draws none and takes `seed`'s documented default, 1 (docs/reference.md).
         let seed = match &formulation {
             Formulation::MeanPlusKSigma { seed, .. } => *seed,
             Formulation::WorstCase { .. } => 1,
