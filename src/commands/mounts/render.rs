@@ -59,6 +59,15 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
             study: r.study,
             problem: r.problem,
             best: r.best(),
+            constraint_units: (r.problem.constraints.iter())
+                .map(|c| super::optimality::constraint_unit(r.study, &c.kind))
+                .collect(),
+            limits: r
+                .best()
+                .constraints
+                .iter()
+                .map(super::optimality::limit_of)
+                .collect(),
         };
         super::robust::render(&nominal, rr, &obj_unit, &mut out, &mut md)
     });

@@ -32,19 +32,8 @@ use crate::report::Artifacts;
 
 use super::super::JobError;
 use super::robust_optimality as optimality;
-use crate::optimise::problem::Problem;
-use crate::study::Study;
 
-/// What the robust report sets the robust optimum beside (the nominal run's study, problem
-/// and optimum).
-pub struct Nominal<'a> {
-    /// The study.
-    pub study: &'a Study,
-    /// Its problem.
-    pub problem: &'a Problem,
-    /// The nominal optimum.
-    pub best: &'a Evaluation,
-}
+pub use super::robust_optimality::Nominal;
 
 /// A robust design's record.
 pub type Design = RobustDesign<FrfScenario>;
@@ -75,6 +64,14 @@ impl RobustRun {
     /// The robust optimum.
     pub fn best(&self) -> &Design {
         self.search.best()
+    }
+
+    /// The robust optimum's search and multipliers, for [`optimality`].
+    fn optimum(&self) -> optimality::RobustOptimum<'_> {
+        optimality::RobustOptimum {
+            kkt: self.kkt.as_ref(),
+            search: &self.search,
+        }
     }
 }
 
@@ -248,7 +245,10 @@ fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<Vec<String>> {
     let xr = &rr.nominal_at_robust.x;
     for (i, v) in r.problem.variables.iter().enumerate() {
         push(&mut out, &v.name, "value", nominal.x[i], xr[i], &v.unit);
-        added(&mut out, optimality::variable_columns(rr, obj_unit, i));
+        added(
+            &mut out,
+            optimality::variable_columns(&rr.optimum(), obj_unit, i),
+        );
     }
     let (mn, mr) = (&rr.mc_nominal, &rr.mc_robust);
     let (o, u) = ("objective", obj_unit);
@@ -277,11 +277,14 @@ fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<Vec<String>> {
             best.constraints[i].value(),
         );
         push(&mut out, n, stat, a, b, g);
-        added(&mut out, optimality::constraint_columns(r, rr, obj_unit, i));
-        let unit = super::optimality::constraint_unit(r.study, &c.kind);
+        added(
+            &mut out,
+            optimality::constraint_columns(r, &rr.optimum(), obj_unit, i),
+        );
+        let unit = &r.constraint_units[i];
         let ((va, ma), (vb, mb)) = (optimality::in_units(r, i, a), optimality::in_units(r, i, b));
-        push(&mut out, n, "robust_value", va, vb, &unit);
-        push(&mut out, n, "robust_margin", ma, mb, &unit);
+        push(&mut out, n, "robust_value", va, vb, unit);
+        push(&mut out, n, "robust_margin", ma, mb, unit);
         spread(&mut out, n, &mn.constraints[i].1, &mr.constraints[i].1, g);
         let (a, b) = (mn.constraints[i].0, mr.constraints[i].0);
         push(&mut out, n, "mc_reliability", a, b, "1");
@@ -375,7 +378,7 @@ pub fn render(
     md.table(&pt);
     md.para("Nominal and robust optimum side by side (constraints as g = value/limit − 1: ≤ 0 is feasible; `mc` rows from the Monte Carlo check):");
     md.table(&side);
-    optimality::section(r, rr, obj_unit, md);
+    optimality::section(r, &rr.optimum(), obj_unit, md);
     if !rr.best().constraints.iter().all(|c| c.value() <= 1e-9) {
         md.para("**The robust optimum violates a robust constraint: no design meets the limits under this scatter.**");
         out.warnings
@@ -388,7 +391,7 @@ fn console(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> String {
     let best = rr.best();
     let mut t = Table::new(&["robust", "nominal optimum", "robust optimum", "bound"]);
     for (i, v) in r.problem.variables.iter().enumerate() {
-        let bound = optimality::bound_word(rr, i);
+        let bound = optimality::bound_word(&rr.optimum(), i);
         t.push(vec![
             v.name.clone(),
             sig(r.best.x[i], 4),
@@ -432,7 +435,7 @@ fn console(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> String {
     let constraints = if r.problem.constraints.is_empty() {
         String::new()
     } else {
-        optimality::constraints_table(r, rr, obj_unit).to_text()
+        optimality::constraints_table(r, &rr.optimum(), obj_unit).to_text()
     };
     format!(
         "\nrobust design ({} of {} parameters; stated reliability {}; {} Monte Carlo samples):\n{}{}{}\n",
@@ -442,6 +445,6 @@ fn console(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> String {
         rr.mc_robust.samples,
         t.to_text(),
         constraints,
-        optimality::summary_line(rr, obj_unit)
+        optimality::summary_line(&rr.optimum(), obj_unit)
     )
 }

@@ -1,8 +1,10 @@
 //! What the robust optimum is and why it is one: each variable's bound state, each robust
 //! constraint's value and margin in the constraint's own units with its Lagrange multiplier
 //! (objective units per the constraint's), the KKT residual and the termination — the
-//! nominal optimum's [`super::optimality`] statement, for the robust problem. Formatting
-//! only, from the [`RobustRun`]'s [`Kkt`] (clarabel's duals of the robust SLP's subproblem).
+//! nominal optimum's optimality statement, for the robust problem. Formatting only, from the
+//! robust run's [`Kkt`] (clarabel's duals of the robust SLP's subproblem) and search, and
+//! the constraints' units and limits the caller takes from the nominal report (this file
+//! imports neither that report nor the robust run's, so no import circle forms).
 //!
 //! A robust constraint is the normalised g of each scenario (g = value/limit − 1 for an upper
 //! limit, 1 − value/limit for a lower one) taken at its worst or at mean + z_R·σ; the limit
@@ -10,17 +12,49 @@
 //! margin −limit·g, and relaxing the limit by δ moves g by δ/|limit| to first order (every
 //! scenario's g moves alike): the multiplier per unit of limit is Σμ·f0/|limit|.
 
+use crate::optimise::evaluate::Evaluation;
 use crate::optimise::kkt::{Bound, Kkt};
+use crate::optimise::problem::Problem;
+use crate::optimise::robust::frf::FrfScenario;
+use crate::optimise::robust::search::RobustSearch;
+use crate::optimise::robust::RobustDesign;
 use crate::report::markdown::Markdown;
 use crate::report::table::{num, sig, Table};
+use crate::study::Study;
 
-use super::optimality::{constraint_unit, limit_of};
-use super::robust::{Nominal, RobustRun};
+/// What the robust report sets the robust optimum beside (the nominal run's study, problem
+/// and optimum) and each constraint's unit and limit as the nominal report states them.
+pub struct Nominal<'a> {
+    /// The study.
+    pub study: &'a Study,
+    /// Its problem.
+    pub problem: &'a Problem,
+    /// The nominal optimum.
+    pub best: &'a Evaluation,
+    /// Each constraint's unit.
+    pub constraint_units: Vec<String>,
+    /// Each constraint's limit, in its unit.
+    pub limits: Vec<f64>,
+}
+
+/// The robust optimum's search and its multipliers.
+pub struct RobustOptimum<'a> {
+    /// Multipliers and KKT residual (`None` without a multiplier LP solution).
+    pub kkt: Option<&'a Kkt>,
+    /// The screening and polish.
+    pub search: &'a RobustSearch<FrfScenario>,
+}
+
+impl RobustOptimum<'_> {
+    fn best(&self) -> &RobustDesign<FrfScenario> {
+        self.search.best()
+    }
+}
 
 /// Constraint `i`'s limit (its own units) and whether it is an upper one.
 fn limit(r: &Nominal, i: usize) -> (f64, bool) {
     let c = &r.best.constraints[i];
-    let l = limit_of(c);
+    let l = r.limits[i];
     (l, l == c.value + c.margin)
 }
 
@@ -38,10 +72,7 @@ pub fn multiplier(r: &Nominal, kkt: &Kkt, i: usize) -> f64 {
 
 /// The unit of constraint `i`'s multiplier.
 pub fn multiplier_unit(r: &Nominal, obj_unit: &str, i: usize) -> String {
-    format!(
-        "{obj_unit} per {}",
-        constraint_unit(r.study, &r.problem.constraints[i].kind)
-    )
+    format!("{obj_unit} per {}", r.constraint_units[i])
 }
 
 /// The unit of a bound multiplier.
@@ -50,8 +81,8 @@ pub fn bound_multiplier_unit(obj_unit: &str) -> String {
 }
 
 /// "lower", "upper" or "" for variable `i` of the robust optimum.
-pub fn bound_word(rr: &RobustRun, i: usize) -> &'static str {
-    match rr.kkt.as_ref().map(|k| k.bounds[i]) {
+pub fn bound_word(rr: &RobustOptimum, i: usize) -> &'static str {
+    match rr.kkt.map(|k| k.bounds[i]) {
         Some(Bound::Lower) => "lower",
         Some(Bound::Upper) => "upper",
         _ => "",
@@ -59,9 +90,9 @@ pub fn bound_word(rr: &RobustRun, i: usize) -> &'static str {
 }
 
 /// robust.csv's added columns (at_bound, multiplier, multiplier_unit) of variable `i`.
-pub fn variable_columns(rr: &RobustRun, obj_unit: &str, i: usize) -> [String; 3] {
+pub fn variable_columns(rr: &RobustOptimum, obj_unit: &str, i: usize) -> [String; 3] {
     let bound = bound_word(rr, i);
-    match (&rr.kkt, bound.is_empty()) {
+    match (rr.kkt, bound.is_empty()) {
         (Some(k), false) => [
             bound.into(),
             num(k.bound_multipliers[i]),
@@ -72,8 +103,13 @@ pub fn variable_columns(rr: &RobustRun, obj_unit: &str, i: usize) -> [String; 3]
 }
 
 /// robust.csv's added columns of constraint `i`'s robust-value row.
-pub fn constraint_columns(r: &Nominal, rr: &RobustRun, obj_unit: &str, i: usize) -> [String; 3] {
-    match &rr.kkt {
+pub fn constraint_columns(
+    r: &Nominal,
+    rr: &RobustOptimum,
+    obj_unit: &str,
+    i: usize,
+) -> [String; 3] {
+    match rr.kkt {
         Some(k) => [
             String::new(),
             num(multiplier(r, k, i)),
@@ -84,7 +120,7 @@ pub fn constraint_columns(r: &Nominal, rr: &RobustRun, obj_unit: &str, i: usize)
 }
 
 /// KKT residual, termination and the basin count of the robust SLP, in one sentence.
-pub fn summary_line(rr: &RobustRun, obj_unit: &str) -> String {
+pub fn summary_line(rr: &RobustOptimum, obj_unit: &str) -> String {
     let kkt = rr
         .kkt
         .as_ref()
@@ -111,7 +147,7 @@ pub fn summary_line(rr: &RobustRun, obj_unit: &str) -> String {
 
 /// The table of the robust optimum's constraints: robust value and margin in the
 /// constraint's units, multiplier and its unit.
-pub fn constraints_table(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Table {
+pub fn constraints_table(r: &Nominal, rr: &RobustOptimum, obj_unit: &str) -> Table {
     let mut t = Table::new(&[
         "robust constraint",
         "value",
@@ -132,7 +168,7 @@ pub fn constraints_table(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Table {
             con.name.clone(),
             sig(value, 4),
             sig(margin, 3),
-            constraint_unit(r.study, &con.kind),
+            r.constraint_units[i].clone(),
             rr.kkt
                 .as_ref()
                 .map_or("n/a".into(), |k| sig(multiplier(r, k, i), 3)),
@@ -143,7 +179,7 @@ pub fn constraints_table(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Table {
 }
 
 /// The report's paragraph and table on the robust optimum's optimality.
-pub fn section(r: &Nominal, rr: &RobustRun, obj_unit: &str, md: &mut Markdown) {
+pub fn section(r: &Nominal, rr: &RobustOptimum, obj_unit: &str, md: &mut Markdown) {
     let on_bounds: Vec<String> = r
         .problem
         .variables
