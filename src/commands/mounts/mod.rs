@@ -19,6 +19,7 @@ mod render;
 pub mod robust;
 mod robust_optimality;
 pub mod run;
+mod sag;
 pub mod verdict;
 mod views;
 
