@@ -70,6 +70,17 @@ pub fn multiplier(r: &Nominal, kkt: &Kkt, i: usize) -> f64 {
     kkt.constraint_multipliers[i] / limit(r, i).0.abs().max(f64::MIN_POSITIVE)
 }
 
+/// Robust constraint `i`'s multiplier for people (normalised value `g`): "0 (slack)" where
+/// the constraint has room to its limit (its dual is zero up to the LP's round-off), as the
+/// nominal table prints it; "n/a" without a multiplier LP solution.
+fn multiplier_text(r: &Nominal, rr: &RobustOptimum, i: usize, g: f64) -> String {
+    match rr.kkt.as_ref() {
+        None => "n/a".into(),
+        Some(_) if g < -1e-6 => "0 (slack)".into(),
+        Some(k) => sig(multiplier(r, k, i), 3),
+    }
+}
+
 /// The unit of constraint `i`'s multiplier.
 pub fn multiplier_unit(r: &Nominal, obj_unit: &str, i: usize) -> String {
     format!("{obj_unit} per {}", r.constraint_units[i])
@@ -169,9 +180,7 @@ pub fn constraints_table(r: &Nominal, rr: &RobustOptimum, obj_unit: &str) -> Tab
             sig(value, 4),
             sig(margin, 3),
             r.constraint_units[i].clone(),
-            rr.kkt
-                .as_ref()
-                .map_or("n/a".into(), |k| sig(multiplier(r, k, i), 3)),
+            multiplier_text(r, rr, i, g.value()),
             multiplier_unit(r, obj_unit, i),
         ]);
     }
