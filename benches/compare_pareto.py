@@ -550,9 +550,22 @@ def read_rust(folder, stdout_path):
     with open(os.path.join(folder, "pareto.csv"), newline="") as fh:
         rows = list(csv.reader(fh))
     header, front = rows[0], np.array([[float(v) for v in r] for r in rows[1:]])
+    # The front's hypervolume and reference point are in the unit the report reads the second
+    # measure in: × the load case's amplitude when pareto.csv has that column added after the
+    # knee ('noise [lbf under engine_secondary]'); the per-unit column 1 is kept for scripts.
+    stem = header[1].split(" [")[0] + " ["
+    read = [j for j, h in enumerate(header) if j > 1 and h.startswith(stem) and " under " in h]
+    if read:
+        front[:, 1] = front[:, read[-1]]
+        header[1] = header[read[-1]]
     with open(stdout_path) as fh:
         text = fh.read()
-    m = re.search(r"hypervolume ([0-9.eE+-]+) \(reference ([0-9.eE+-]+), ([0-9.eE+-]+)\)", text)
+    # "hypervolume 2.6833 (in/s²)/lbf × lbf (reference shake 6.6573, noise 8.6028)"; older
+    # binaries printed "hypervolume 0.021639 (reference 6.6573, 0.069377)".
+    m = re.search(
+        r"hypervolume ([0-9.eE+-]+)[^\n]*?\(reference (?:\S+ )?([0-9.eE+-]+), (?:\S+ )?([0-9.eE+-]+)\)",
+        text,
+    )
     hv, ref = float(m.group(1)), (float(m.group(2)), float(m.group(3)))
     with open(os.path.join(folder, "report.md")) as fh:
         report = fh.read()
