@@ -22,7 +22,8 @@
 
 use super::smooth::Linearisation;
 use super::smooth::SmoothProblem;
-use super::sqp::{solve_lp, Accuracy, Subproblem, MAX_PENALTY, PENALTY};
+use super::sqp::{MAX_PENALTY, PENALTY};
+use super::subproblem::{solve_lp, Accuracy, Subproblem};
 use super::OptimiseError;
 
 /// Trust radius of the multiplier LP (unit cube): small enough that only active rows bind.

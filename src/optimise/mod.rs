@@ -83,6 +83,7 @@ pub mod sensitivity;
 pub mod smooth;
 pub mod solver;
 pub mod sqp;
+mod subproblem;
 pub mod sweep;
 
 pub use design::{Baseline, DesignSpace};
