@@ -7,17 +7,14 @@
 //! `optimise`, `optimise::evaluate`, `optimise::sensitivity`, `optimise::sqp`, `optimise::sweep`,
 //! `study::frf_paths_test`.
 
-use std::mem::MaybeUninit;
-
 use nalgebra::{Complex, DVector};
 use rayon::prelude::*;
 
-use crate::linalg::lanes::{solve_lockstep, with_fma, Cx, Lanes, MAX_WIDTH};
-#[cfg(target_arch = "x86_64")]
-use crate::linalg::lanes::{Avx2, Avx512, Pair};
+use crate::linalg::lanes::{with_fma, Cx, Lanes};
 use crate::linalg::solve_in_place;
 
 mod general;
+mod lockstep;
 mod shapes;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Probe, RateSchedule};
 use shapes::ForceTerm;
@@ -75,13 +72,6 @@ fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     (0..n * n).map(|k| m[(k / n, k % n)]).collect()
 }
 
-/// A row-major n×n slice (at least n² long) as n rows of n.
-#[inline(always)]
-fn rows<const N: usize>(m: &[f64]) -> &[[f64; N]; N] {
-    let (rows, _) = m[..N * N].as_chunks::<N>();
-    rows.try_into().expect("n×n matrix")
-}
-
 /// ω = 2π f, rad/s.
 #[inline(always)]
 fn omega(f_hz: f64) -> f64 {
@@ -121,27 +111,6 @@ fn project<L: Lanes>(c: &[f64], order: u8, w: L, x: impl Fn(usize) -> Cx<L>) -> 
         };
     }
     y
-}
-
-/// Largest model the SIMD sweeps solve in lockstep (unrolled per size; each size up to
-/// here is a compiled copy, and the copies dominate the crate's build time). Larger models
-/// go point by point.
-const LOCKSTEP_MAX_DOF: usize = 6;
-
-/// Dispatch on the model size for the sizes solved unrolled, `None` above
-/// [`LOCKSTEP_MAX_DOF`].
-macro_rules! sized {
-    ($n:expr, $N:ident => $e:expr) => {
-        match $n {
-            1 => { const $N: usize = 1; Some($e) }
-            2 => { const $N: usize = 2; Some($e) }
-            3 => { const $N: usize = 3; Some($e) }
-            4 => { const $N: usize = 4; Some($e) }
-            5 => { const $N: usize = 5; Some($e) }
-            6 => { const $N: usize = 6; Some($e) }
-            _ => None,
-        }
-    };
 }
 
 impl FrfEngine {
@@ -241,52 +210,6 @@ impl FrfEngine {
         solve_in_place(n, &mut ws.a, &mut ws.x)
     }
 
-    /// Z and the load for the `L::WIDTH` points `fs`, one per lane, solved in lockstep;
-    /// ω per lane and the displacements, or `None` at a zero pivot in any lane.
-    #[inline(always)]
-    fn solve_lanes<L: Lanes, const N: usize>(&self, fs: &[f64]) -> Option<(L, [Cx<L>; N])> {
-        let k = rows::<N>(&self.stiffness);
-        let m = rows::<N>(&self.mass);
-        let h = rows::<N>(&self.hysteretic);
-        let w = L::from_fn(|l| omega(fs[l]));
-        let w2 = w.mul(w);
-        let mut bands = [0usize; MAX_WIDTH];
-        for (b, &f) in bands.iter_mut().zip(&fs[..L::WIDTH]) {
-            *b = self.band(f);
-        }
-        // Usually every lane is in the same damping band: broadcast rather than gather.
-        let same_band = bands[..L::WIDTH].iter().all(|&b| b == bands[0]);
-        let c0 = rows::<N>(&self.damping_rows[bands[0]]);
-        // Every element is written below, so no zero fill first (a 9 KB memset per group of
-        // 16 at six DOFs). Loops, not `array::from_fn`: a closure is compiled without the
-        // caller's SIMD features and its intrinsics would not inline.
-        let mut a = [[const { MaybeUninit::<Cx<L>>::uninit() }; N]; N];
-        let mut x = [const { MaybeUninit::<Cx<L>>::uninit() }; N];
-        for i in 0..N {
-            for j in 0..N {
-                let cij = if same_band {
-                    L::splat(c0[i][j])
-                } else {
-                    L::from_fn(|l| self.damping_rows[bands[l]][i * N + j])
-                };
-                a[i][j].write(dynamic_stiffness(w, w2, k[i][j], m[i][j], cij, h[i][j]));
-            }
-            x[i].write(Cx {
-                re: L::splat(self.load[i]),
-                im: L::splat(0.0),
-            });
-        }
-        // SAFETY: every element of `a` and `x` was written above, and an array of
-        // `MaybeUninit<T>` has the layout of the array of `T`.
-        let (a, x) = unsafe {
-            (
-                &mut *(&raw mut a).cast::<[[Cx<L>; N]; N]>(),
-                &mut *(&raw mut x).cast::<[Cx<L>; N]>(),
-            )
-        };
-        solve_lockstep(a, x).then_some((w, *x))
-    }
-
     /// Every output's complex response per unit force at `f_hz`, written into `out`.
     pub fn outputs_into(
         &self,
@@ -377,7 +300,7 @@ impl FrfEngine {
     /// holds no meaning.
     ///
     /// Points are independent, so the sweep splits across rayon's threads in chunks. Inside
-    /// a chunk, systems of up to 6 DOFs (`LOCKSTEP_MAX_DOF`) are solved 16 points at a time
+    /// a chunk, systems of up to 6 DOFs (`lockstep::LOCKSTEP_MAX_DOF`) are solved 16 points at a time
     /// with AVX-512 (two 8-lane groups interleaved) or 8 with AVX2, one point per SIMD lane,
     /// which hides the latency of the serial elimination; larger ones point by point. Every
     /// lane performs exactly the operations of [`FrfEngine::outputs_into`], so each point's
@@ -464,23 +387,6 @@ impl FrfEngine {
         results.into_iter().collect()
     }
 
-    /// One chunk of [`FrfEngine::sweep_into`] at the widest lanes the CPU has.
-    fn sweep_chunk(&self, fs: &[f64], out: &mut [Complex<f64>]) -> Result<(), SingularAt> {
-        #[cfg(target_arch = "x86_64")]
-        if self.lockstep && self.n <= LOCKSTEP_MAX_DOF {
-            use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("fma") {
-                // SAFETY: the CPU has AVX-512F and FMA.
-                return unsafe { self.sweep_chunk_avx512(fs, out) };
-            }
-            if has!("avx2") && has!("fma") {
-                // SAFETY: the CPU has AVX2 and FMA.
-                return unsafe { self.sweep_chunk_avx2(fs, out) };
-            }
-        }
-        self.sweep_points(fs, out)
-    }
-
     /// Point by point through [`FrfEngine::outputs_into`].
     pub(crate) fn sweep_points(
         &self,
@@ -493,93 +399,6 @@ impl FrfEngine {
             self.outputs_into(f, &mut ws, &mut out[i * no..(i + 1) * no])?;
         }
         Ok(())
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx512f,fma")]
-    pub(crate) fn sweep_chunk_avx512(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        self.sweep_sized::<Pair<Avx512>>(fs, out)
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    pub(crate) fn sweep_chunk_avx2(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        self.sweep_sized::<Pair<Avx2>>(fs, out)
-    }
-
-    #[inline(always)]
-    fn sweep_sized<L: Lanes>(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        sized!(self.n, N => self.sweep_lanes::<L, N>(fs, out))
-            .unwrap_or_else(|| self.sweep_points(fs, out))
-    }
-
-    /// Groups of `L::WIDTH` points in lockstep; a short last group is padded with copies of
-    /// its last point. A group with a zero pivot in some lane goes point by point, which
-    /// reports the first singular point in order.
-    #[inline(always)]
-    fn sweep_lanes<L: Lanes, const N: usize>(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> Result<(), SingularAt> {
-        let no = self.probes.len();
-        let width = L::WIDTH;
-        let mut spare = vec![Complex::new(0.0, 0.0); width * no];
-        for start in (0..fs.len()).step_by(width) {
-            let take = (fs.len() - start).min(width);
-            let mut group = [0.0; MAX_WIDTH];
-            for (l, f) in group[..width].iter_mut().enumerate() {
-                *f = fs[start + l.min(take - 1)];
-            }
-            let dest = &mut out[start * no..(start + take) * no];
-            let solved = if take == width {
-                self.outputs_lanes::<L, N>(&group[..width], dest)
-            } else {
-                let ok = self.outputs_lanes::<L, N>(&group[..width], &mut spare);
-                dest.copy_from_slice(&spare[..take * no]);
-                ok
-            };
-            if !solved {
-                self.sweep_points(&fs[start..start + take], dest)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// Every output at the `L::WIDTH` points `fs` into `out` (point-major); false when any
-    /// lane meets a zero pivot.
-    #[inline(always)]
-    fn outputs_lanes<L: Lanes, const N: usize>(
-        &self,
-        fs: &[f64],
-        out: &mut [Complex<f64>],
-    ) -> bool {
-        let Some((w, x)) = self.solve_lanes::<L, N>(fs) else {
-            return false;
-        };
-        let no = self.probes.len();
-        let (mut re, mut im) = ([0.0; MAX_WIDTH], [0.0; MAX_WIDTH]);
-        for (o, (c, order)) in self.probes.iter().enumerate() {
-            let y = project(c, *order, w, |i| x[i]);
-            y.re.write(&mut re);
-            y.im.write(&mut im);
-            for l in 0..L::WIDTH {
-                out[l * no + o] = Complex::new(re[l], im[l]);
-            }
-        }
-        true
     }
 }
 
