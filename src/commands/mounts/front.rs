@@ -172,49 +172,130 @@ fn anchor(
     Ok((ms.best_outcome.best, evaluations))
 }
 
-/// The front of `spec` on `ev`'s design space; `optimum` is the run's reported optimum (the
-/// first anchor when the first measure is the objective).
-pub fn front(
+/// The front problem's three posings of the study's problem: the first measure with the
+/// constraints, the second with them (its anchor) and the second alone (its values).
+struct Posed {
+    first: Problem,
+    second_constrained: Problem,
+    second: Problem,
+}
+
+impl Posed {
+    fn new(problem: &Problem, spec: &Pareto) -> Self {
+        Posed {
+            first: posed_on(problem, &spec.first.measure, true),
+            second_constrained: posed_on(problem, &spec.second.measure, true),
+            second: posed_on(problem, &spec.second.measure, false),
+        }
+    }
+}
+
+/// The part of the front that does not depend on the run's optimum, computed beside the
+/// main solver ([`prepare`]): the anchors it does not take from the optimum, the cloud's
+/// space-filling sample, the as-built design on the plane and the grid procedure.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    /// The first anchor and its evaluations, `None` when the first measure is the objective
+    /// (then it is the run's optimum, known only after the main solver).
+    first_anchor: Option<(Evaluation, usize)>,
+    /// The second anchor (the second measure's constrained optimum) and its evaluations.
+    second_anchor: (Evaluation, usize),
+    /// The space-filling sample on the plane.
+    sample: Vec<PlanePoint>,
+    /// The as-built design on the plane.
+    as_built: PlanePoint,
+    /// The grid procedure's optima.
+    grid: Option<GridOptima>,
+}
+
+/// The SLP of the front's anchors and ε points.
+fn slp_of(problem: &Problem) -> Slp {
+    Slp {
+        tolerance: problem.method.tolerance,
+        max_iterations: problem.method.max_iterations,
+    }
+}
+
+/// `x` on the plane of `spec`'s measures (the first measure with the constraints).
+fn on_plane(ev1: &Evaluator, spec: &Pareto, x: &[f64]) -> Result<PlanePoint, JobError> {
+    let (e, m) = ev1.evaluate_with(x, std::slice::from_ref(&spec.second.measure))?;
+    Ok(plane(&e, m[0].value))
+}
+
+/// Everything of the front of `spec` that does not need the run's optimum, each piece in
+/// parallel with the others: the anchors multi-started from `starts`, the cloud's sample,
+/// the as-built design on the plane, the grid procedure. The values are those each piece
+/// gives alone (nothing here shares state), so the front is the same as computed in one go.
+pub fn prepare(
     ev: &Evaluator,
     spec: &Pareto,
     starts: &[(StartKind, Vec<f64>)],
     as_built: &Evaluation,
+) -> Result<Prepared, JobError> {
+    let baseline = ev.space.baseline;
+    let problem = ev.space.problem;
+    let posed = Posed::new(problem, spec);
+    let slp = slp_of(problem);
+    let ev1 = Evaluator::new(DesignSpace::new(baseline, &posed.first));
+    let ev2c = Evaluator::new(DesignSpace::new(baseline, &posed.second_constrained));
+    let reuse_first = spec.first.measure == problem.objective.measure;
+    let ((first_anchor, second_anchor), (sample, grid)) = rayon::join(
+        || {
+            rayon::join(
+                || (!reuse_first).then(|| anchor(&ev1, &slp, starts)),
+                || anchor(&ev2c, &slp, starts),
+            )
+        },
+        || {
+            rayon::join(
+                || {
+                    latin_hypercube(ev.space.dimension(), CLOUD_SAMPLE, problem.method.seed)
+                        .par_iter()
+                        .map(|u| on_plane(&ev1, spec, &ev.space.to_physical(u)))
+                        .collect::<Result<Vec<_>, _>>()
+                },
+                || grid_optima(ev, spec),
+            )
+        },
+    );
+    Ok(Prepared {
+        first_anchor: first_anchor.transpose()?,
+        second_anchor: second_anchor?,
+        sample: sample?,
+        as_built: on_plane(&ev1, spec, &as_built.x)?,
+        grid: grid?,
+    })
+}
+
+/// The front of `spec` on `ev`'s design space from its [`prepare`]d part; `optimum` is the
+/// run's reported optimum (the first anchor when the first measure is the objective). The
+/// ε-sweep is a sequential warm-started chain.
+pub fn front(
+    ev: &Evaluator,
+    spec: &Pareto,
+    prepared: Prepared,
     optimum: &Evaluation,
 ) -> Result<FrontRun, JobError> {
     let baseline = ev.space.baseline;
     let problem = ev.space.problem;
-    let method = &problem.method;
-    let slp = Slp {
-        tolerance: method.tolerance,
-        max_iterations: method.max_iterations,
-    };
-    let (p1, p2c, p2) = (
-        posed_on(problem, &spec.first.measure, true),
-        posed_on(problem, &spec.second.measure, true),
-        posed_on(problem, &spec.second.measure, false),
-    );
-    let ev1 = Evaluator::new(DesignSpace::new(baseline, &p1));
-    let ev2c = Evaluator::new(DesignSpace::new(baseline, &p2c));
-    let ev2 = Evaluator::new(DesignSpace::new(baseline, &p2));
+    let posed = Posed::new(problem, spec);
+    let slp = slp_of(problem);
+    let ev1 = Evaluator::new(DesignSpace::new(baseline, &posed.first));
+    let ev2 = Evaluator::new(DesignSpace::new(baseline, &posed.second));
     let fp = FrontProblem {
         first: &ev1,
         second: &ev2,
         seen: Mutex::new(Vec::new()),
     };
-    let (a1, mut evaluations) = if spec.first.measure == problem.objective.measure {
-        (ev1.evaluate(&optimum.x)?, 0)
-    } else {
-        anchor(&ev1, &slp, starts)?
+    let (a1, mut evaluations) = match prepared.first_anchor {
+        Some(anchor) => anchor,
+        None => (ev1.evaluate(&optimum.x)?, 0),
     };
-    let (a2, n2) = anchor(&ev2c, &slp, starts)?;
+    let (a2, n2) = prepared.second_anchor;
     evaluations += n2;
     let (d1, d2) = (fp.design(a1)?, fp.design(ev1.evaluate(&a2.x)?)?);
     let f = epsilon_front(&fp, &slp, &d1, &d2, spec.points)?;
     evaluations += f.evaluations;
-    let on_plane = |x: &[f64]| -> Result<PlanePoint, JobError> {
-        let (e, m) = ev1.evaluate_with(x, std::slice::from_ref(&spec.second.measure))?;
-        Ok(plane(&e, m[0].value))
-    };
     let mut front: Vec<PlanePoint> = f
         .points
         .iter()
@@ -241,15 +322,7 @@ pub fn front(
         (hypervolume(&pairs, reference), reference)
     });
     let mut cloud = fp.seen.into_inner().unwrap_or_default();
-    let sample: Vec<Vec<f64>> = latin_hypercube(ev.space.dimension(), CLOUD_SAMPLE, method.seed)
-        .iter()
-        .map(|u| ev.space.to_physical(u))
-        .collect();
-    let sampled: Vec<PlanePoint> = sample
-        .par_iter()
-        .map(|x| on_plane(x))
-        .collect::<Result<_, _>>()?;
-    cloud.extend(sampled);
+    cloud.extend(prepared.sample);
     Ok(FrontRun {
         spec: spec.clone(),
         front,
@@ -257,10 +330,10 @@ pub fn front(
         knee,
         hypervolume,
         cloud,
-        as_built: on_plane(&as_built.x)?,
-        optimum: on_plane(&optimum.x)?,
+        as_built: prepared.as_built,
+        optimum: on_plane(&ev1, spec, &optimum.x)?,
         evaluations,
-        grid: grid_optima(ev, spec)?,
+        grid: prepared.grid,
     })
 }
 

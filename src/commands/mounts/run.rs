@@ -13,7 +13,7 @@ use crate::optimise::multistart::{best_index, latin_hypercube, multistart, Multi
 use crate::optimise::problem::{Algorithm, ParameterPath, Problem, Target};
 use crate::optimise::sensitivity::gradients;
 use crate::optimise::sqp::Slp;
-use crate::optimise::{run, Outcome, Progress};
+use crate::optimise::{run, NoProgress, Outcome, Progress};
 use crate::study::Study;
 
 use super::super::JobError;
@@ -106,8 +106,9 @@ impl MountsRun<'_> {
     }
 }
 
-/// What to tell the observer between the run's stages.
-pub trait Stage: Progress {
+/// What to tell the observer between the run's stages (`Send`: the main solver runs beside
+/// the cross-checks on rayon's threads).
+pub trait Stage: Progress + Send {
     /// A stage of the run begins.
     fn stage(&mut self, what: &str);
 }
@@ -120,13 +121,35 @@ pub fn run_mounts<'a>(
 ) -> Result<MountsRun<'a>, JobError> {
     let ev = Evaluator::new(crate::optimise::DesignSpace::new(study.baseline(), problem));
     let as_built = ev.evaluate(&ev.space.as_built())?;
-    let (main, multistart) = main_solver(&ev, progress)?;
-    let mut checks = Vec::new();
     for &algorithm in &problem.method.cross_checks {
         progress.stage(&format!("cross-check: {}", algorithm.name()));
-        let outcome = run(&ev, algorithm, progress)?;
-        checks.push(SolverRun { algorithm, outcome });
     }
+    if problem.pareto.is_some() {
+        progress.stage("exact front: anchors and cloud");
+    }
+    // Before the optimum is known: the cross-checks (each a sequential run, started first so
+    // that none is left running alone at the end), the main solver and the front's part that
+    // does not need the optimum run side by side. Each gives the numbers it gives alone, on
+    // any thread count.
+    let starts = start_points(&ev);
+    let (checks, (main_run, prepared)) = rayon::join(
+        || cross_checks(&ev),
+        || {
+            rayon::join(
+                || main_solver(&ev, progress),
+                || {
+                    problem
+                        .pareto
+                        .as_ref()
+                        .map(|p| super::front::prepare(&ev, p, &starts, &as_built))
+                },
+            )
+        },
+    );
+    // The errors in the order the stages ran in one at a time (the front's after the
+    // carpets').
+    let (main, multistart) = main_run?;
+    let checks = checks?;
     let all: Vec<Option<&Outcome>> = std::iter::once(&main)
         .chain(&checks)
         .map(|s| Some(&s.outcome))
@@ -138,32 +161,40 @@ pub fn run_mounts<'a>(
     };
     let best = &beaten_by.map_or(&main, |i| &checks[i]).outcome.best;
     let kkt = kkt(&ev, best)?;
-    let relaxed = if super::relax::wanted(problem) {
+    if super::relax::wanted(problem) {
         progress.stage("verdict: binding limits relaxed 10 %");
-        super::relax::relaxations(&ev, best, kkt.as_ref())?
-    } else {
-        Vec::new()
-    };
+    }
     if !problem.carpets.is_empty() {
         progress.stage("carpets");
     }
     if problem.pareto.is_some() {
         progress.stage("exact front (ε-constraint)");
     }
-    // The carpets and the front are independent; the front's ε-sweep is a sequential chain
-    // (warm-started), so running it beside the carpets keeps both cores busy. Each gives
-    // the numbers it gives alone, on any thread count.
-    let (carpets, pareto) = rayon::join(
-        || super::carpets::carpets(&ev, &problem.carpets, best, &as_built),
+    // After it: the front's ε-sweep is a sequential chain (warm-started), so it starts first
+    // and the carpets and the relaxed re-solves fill the other core beside it.
+    let (pareto, (carpets, relaxed)) = rayon::join(
         || {
             problem
                 .pareto
                 .as_ref()
-                .map(|p| super::front::front(&ev, p, &start_points(&ev), &as_built, best))
+                .zip(prepared)
+                .map(|(p, prepared)| super::front::front(&ev, p, prepared?, best))
                 .transpose()
         },
+        || {
+            rayon::join(
+                || super::carpets::carpets(&ev, &problem.carpets, best, &as_built),
+                || {
+                    if super::relax::wanted(problem) {
+                        super::relax::relaxations(&ev, best, kkt.as_ref())
+                    } else {
+                        Ok(Vec::new())
+                    }
+                },
+            )
+        },
     );
-    let (carpets, pareto) = (carpets?, pareto?);
+    let (relaxed, carpets, pareto) = (relaxed?, carpets?, pareto?);
     let objective_gradient = objective_gradient(&ev, best)?;
     let static_sag = super::sag::sag_rows(&ev, study.units, &as_built.x, &best.x);
     let (net, case) = ev.space.apply(&best.x);
@@ -202,6 +233,16 @@ pub fn run_mounts<'a>(
         static_sag,
         main,
     })
+}
+
+/// The study's cross-checks, one after another, each from the study's start.
+fn cross_checks(ev: &Evaluator) -> Result<Vec<SolverRun>, JobError> {
+    let mut checks = Vec::new();
+    for &algorithm in &ev.space.problem.method.cross_checks {
+        let outcome = run(ev, algorithm, &mut NoProgress)?;
+        checks.push(SolverRun { algorithm, outcome });
+    }
+    Ok(checks)
 }
 
 /// The main solver: multi-started where it is a local one (SLP, Nelder–Mead) and `starts` > 1.
