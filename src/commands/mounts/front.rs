@@ -86,10 +86,12 @@ struct FrontDesign {
     second: Evaluation,
 }
 
-/// f1 with the constraints (`first`), f2 alone (`second`); records every design evaluated.
+/// f1 with the constraints (`first`), f2 alone (`second`, whose objective is `measure`);
+/// records every design evaluated.
 struct FrontProblem<'a> {
     first: &'a Evaluator<'a>,
     second: &'a Evaluator<'a>,
+    measure: &'a Measure,
     seen: Mutex<Vec<PlanePoint>>,
 }
 
@@ -105,8 +107,20 @@ impl SmoothProblem for FrontProblem<'_> {
     fn dimension(&self) -> usize {
         self.first.dimension()
     }
+    /// One assembly and one set of scans for both measures: f2 as an extra measure of the
+    /// first evaluator gives `second`'s objective exactly (a measure's value does not depend
+    /// on what else the design is evaluated with), at the cost of one more output.
     fn evaluate_unit(&self, u: &[f64]) -> Result<FrontDesign, OptimiseError> {
-        let d = self.design(self.first.evaluate_unit(u)?)?;
+        let x = self.first.space.to_physical(u);
+        let (main, mut extra) = self
+            .first
+            .evaluate_with(&x, std::slice::from_ref(self.measure))?;
+        let second = Evaluation {
+            x: main.x.clone(),
+            objective: extra.remove(0),
+            constraints: Vec::new(),
+        };
+        let d = FrontDesign { main, second };
         if let Ok(mut seen) = self.seen.lock() {
             seen.push(plane(&d.main, d.second.objective.value));
         }
@@ -285,6 +299,7 @@ pub fn front(
     let fp = FrontProblem {
         first: &ev1,
         second: &ev2,
+        measure: &spec.second.measure,
         seen: Mutex::new(Vec::new()),
     };
     let (a1, mut evaluations) = match prepared.first_anchor {
