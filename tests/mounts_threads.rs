@@ -21,9 +21,9 @@ impl Stage for Quiet {
 }
 
 /// The shipped shake study cut small (3 starts, 40 iterations, a 4-point front, 5 × 5
-/// carpets) but with
-/// every stage the main job runs: multi-start, Nelder–Mead cross-check, relative limits
-/// (so the verdict's relaxed re-solves), two carpets sharing their designs and the front.
+/// carpets) but with every stage the main job runs: multi-start, Nelder–Mead cross-check,
+/// relative limits (so the verdict's relaxed re-solves), two carpets sharing their designs
+/// and the front.
 fn small_shake_study() -> Study {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/hillman_minx_1968_shake.toml");
     let text = std::fs::read_to_string(&path).unwrap();
