@@ -127,25 +127,8 @@ pub fn run_mounts<'a>(
     if problem.pareto.is_some() {
         progress.stage("exact front: anchors and cloud");
     }
-    // Before the optimum is known: the cross-checks (each a sequential run, started first so
-    // that none is left running alone at the end), the main solver and the front's part that
-    // does not need the optimum run side by side. Each gives the numbers it gives alone, on
-    // any thread count.
     let starts = start_points(&ev);
-    let (checks, (main_run, prepared)) = rayon::join(
-        || cross_checks(&ev),
-        || {
-            rayon::join(
-                || main_solver(&ev, progress),
-                || {
-                    problem
-                        .pareto
-                        .as_ref()
-                        .map(|p| super::front::prepare(&ev, p, &starts, &as_built))
-                },
-            )
-        },
-    );
+    let (checks, (main_run, prepared)) = before_optimum(&ev, &starts, &as_built, progress);
     // The errors in the order the stages ran in one at a time (the front's after the
     // carpets').
     let (main, multistart) = main_run?;
@@ -170,31 +153,11 @@ pub fn run_mounts<'a>(
     if problem.pareto.is_some() {
         progress.stage("exact front (ε-constraint)");
     }
-    // After it: the front's ε-sweep is a sequential chain (warm-started), so it starts first
-    // and the carpets and the relaxed re-solves fill the other core beside it.
-    let (pareto, (carpets, relaxed)) = rayon::join(
-        || {
-            problem
-                .pareto
-                .as_ref()
-                .zip(prepared)
-                .map(|(p, prepared)| super::front::front(&ev, p, prepared?, best))
-                .transpose()
-        },
-        || {
-            rayon::join(
-                || super::carpets::carpets(&ev, &problem.carpets, best, &as_built),
-                || {
-                    if super::relax::wanted(problem) {
-                        super::relax::relaxations(&ev, best, kkt.as_ref())
-                    } else {
-                        Ok(Vec::new())
-                    }
-                },
-            )
-        },
-    );
-    let (relaxed, carpets, pareto) = (relaxed?, carpets?, pareto?);
+    if problem.robust.is_some() {
+        progress.stage("robust design");
+    }
+    let after = after_optimum(&ev, &starts, &as_built, best, kkt.as_ref(), prepared);
+    let (relaxed, carpets, pareto) = (after.relaxed?, after.carpets?, after.pareto?);
     let objective_gradient = objective_gradient(&ev, best)?;
     let static_sag = super::sag::sag_rows(&ev, study.units, &as_built.x, &best.x);
     let (net, case) = ev.space.apply(&best.x);
@@ -207,13 +170,7 @@ pub fn run_mounts<'a>(
         Some(dh) => Some(den_hartog(&ev, dh, &as_built, best)?),
         None => None,
     };
-    let robust = match &problem.robust {
-        Some(settings) => {
-            progress.stage("robust design");
-            Some(super::robust::run(&ev, settings, best, start_points(&ev))?)
-        }
-        None => None,
-    };
+    let robust = after.robust.transpose()?;
     Ok(MountsRun {
         study,
         problem,
@@ -233,6 +190,104 @@ pub fn run_mounts<'a>(
         static_sag,
         main,
     })
+}
+
+/// What the stages before the optimum give: the cross-checks, the main solver (with its
+/// multi-start) and the front's part that does not need the optimum.
+type BeforeOptimum = (
+    Result<Vec<SolverRun>, JobError>,
+    (
+        Result<(SolverRun, Option<MultiStart<Evaluation>>), JobError>,
+        Option<Result<super::front::Prepared, JobError>>,
+    ),
+);
+
+/// Before the optimum is known: the cross-checks (each a sequential run, started first so
+/// that none is left running alone at the end), the main solver and the front's part that
+/// does not need the optimum, side by side. Each gives the numbers it gives alone, on any
+/// thread count.
+fn before_optimum(
+    ev: &Evaluator,
+    starts: &[(StartKind, Vec<f64>)],
+    as_built: &Evaluation,
+    progress: &mut dyn Stage,
+) -> BeforeOptimum {
+    rayon::join(
+        || cross_checks(ev),
+        || {
+            rayon::join(
+                || main_solver(ev, progress),
+                || {
+                    ev.space
+                        .problem
+                        .pareto
+                        .as_ref()
+                        .map(|p| super::front::prepare(ev, p, starts, as_built))
+                },
+            )
+        },
+    )
+}
+
+/// The stages that need the optimum, each result as it came (the caller reports the errors
+/// in the order the stages ran in one at a time).
+struct AfterOptimum {
+    pareto: Result<Option<FrontRun>, JobError>,
+    carpets: Result<Vec<CarpetRun>, JobError>,
+    relaxed: Result<Vec<super::relax::Relaxed>, JobError>,
+    robust: Option<Result<super::robust::RobustRun, JobError>>,
+}
+
+/// After the optimum `best`: the front's ε-sweep is a sequential chain (warm-started), so
+/// it starts first and the carpets, the relaxed re-solves and the robust design fill the
+/// other core beside it. Each gives the numbers it gives alone, on any thread count.
+fn after_optimum(
+    ev: &Evaluator,
+    starts: &[(StartKind, Vec<f64>)],
+    as_built: &Evaluation,
+    best: &Evaluation,
+    kkt: Option<&Kkt>,
+    prepared: Option<Result<super::front::Prepared, JobError>>,
+) -> AfterOptimum {
+    let problem = ev.space.problem;
+    let (pareto, ((carpets, relaxed), robust)) = rayon::join(
+        || {
+            problem
+                .pareto
+                .as_ref()
+                .zip(prepared)
+                .map(|(p, prepared)| super::front::front(ev, p, prepared?, best))
+                .transpose()
+        },
+        || {
+            rayon::join(
+                || {
+                    rayon::join(
+                        || super::carpets::carpets(ev, &problem.carpets, best, as_built),
+                        || {
+                            if super::relax::wanted(problem) {
+                                super::relax::relaxations(ev, best, kkt)
+                            } else {
+                                Ok(Vec::new())
+                            }
+                        },
+                    )
+                },
+                || {
+                    problem
+                        .robust
+                        .as_ref()
+                        .map(|settings| super::robust::run(ev, settings, best, starts.to_vec()))
+                },
+            )
+        },
+    );
+    AfterOptimum {
+        pareto,
+        carpets,
+        relaxed,
+        robust,
+    }
 }
 
 /// The study's cross-checks, one after another, each from the study's start.
