@@ -64,8 +64,13 @@ impl<P: BiObjective> SmoothProblem for Scalarised<'_, P> {
         g
     }
     fn linearise(&self, d: &P::Design) -> Result<Linearisation, OptimiseError> {
-        let mut lin = self.inner.linearise(d)?;
-        let second = self.inner.linearise_second(d)?;
+        // The two linearisations are independent: side by side, they shorten the ε-chain,
+        // which runs one point after another.
+        let (lin, second) = rayon::join(
+            || self.inner.linearise(d),
+            || self.inner.linearise_second(d),
+        );
+        let (mut lin, second) = (lin?, second?);
         let (w1, w2) = self.weights;
         let mut objective = Vec::with_capacity(lin.objective.len() * second.len());
         for (h, gh) in &lin.objective {
