@@ -14,6 +14,7 @@ use crate::linalg::lanes::{with_fma, Cx, Lanes};
 use crate::linalg::solve_in_place;
 
 mod general;
+mod general_lanes;
 mod lockstep;
 mod shapes;
 use crate::model::{CaseDamping, DampingCase, Model, Network, Probe, RateSchedule};
@@ -71,6 +72,10 @@ fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
     let n = m.nrows();
     (0..n * n).map(|k| m[(k / n, k % n)]).collect()
 }
+
+/// Loads the general path solves together on one factorisation (stack arrays, no
+/// allocation); more go one at a time.
+const MAX_LOADS: usize = 8;
 
 /// ω = 2π f, rad/s.
 #[inline(always)]
@@ -372,6 +377,9 @@ impl FrfEngine {
                     }
                 }
                 return Ok(());
+            }
+            if let Some(solved) = self.general_sweep_chunk(fs, indices, out) {
+                return solved;
             }
             let mut ws = self.workspace();
             for (&f, o) in fs.iter().zip(out.chunks_exact_mut(m)) {

@@ -86,6 +86,8 @@ struct Scan<'e> {
     indices: &'e [usize],
     solved: Vec<bool>,
     value: Vec<Complex<f64>>,
+    /// |value|, taken once per solved point (the tests below read each many times).
+    magnitude: Vec<f64>,
 }
 
 impl Scan<'_> {
@@ -100,7 +102,11 @@ impl Scan<'_> {
         self.engine
             .sweep_outputs_into(&freqs, self.indices, &mut wanted)?;
         for (j, &i) in todo.iter().enumerate() {
-            self.value[i * m..(i + 1) * m].copy_from_slice(&wanted[j * m..(j + 1) * m]);
+            let h = &wanted[j * m..(j + 1) * m];
+            self.value[i * m..(i + 1) * m].copy_from_slice(h);
+            for (a, v) in self.magnitude[i * m..(i + 1) * m].iter_mut().zip(h) {
+                *a = v.norm();
+            }
             self.solved[i] = true;
         }
         Ok(())
@@ -111,7 +117,7 @@ impl Scan<'_> {
     }
 
     fn mag(&self, i: usize, k: usize) -> f64 {
-        self.h(i, k).norm()
+        self.magnitude[i * self.indices.len() + k]
     }
 
     /// Dense points `a..=b` (clamped to the grid).
@@ -192,6 +198,7 @@ pub fn refined_peaks_of(
         indices,
         solved: vec![false; n],
         value: vec![Complex::new(0.0, 0.0); n * indices.len()],
+        magnitude: vec![0.0; n * indices.len()],
     };
     let mut coarse: Vec<usize> = (0..n).step_by(COARSE_STRIDE).collect();
     if coarse.last() != Some(&(n - 1)) {
@@ -251,25 +258,21 @@ pub fn refined_peaks_of(
         }
         scan.solve(more)?;
     }
-    let mut ws = engine.workspace();
-    let mut all = Vec::with_capacity(indices.len());
+    let mut brackets = Vec::new();
     for (k, &index) in indices.iter().enumerate() {
-        let mut peaks = Vec::new();
         for i in 1..n - 1 {
             if scan.solved[i - 1] && scan.solved[i] && scan.solved[i + 1] {
                 let m = scan.mag(i, k);
                 if m > scan.mag(i - 1, k) && m >= scan.mag(i + 1, k) {
-                    peaks.push(refine(
-                        engine,
-                        index,
-                        grid.at(i - 1),
-                        grid.at(i + 1),
-                        &mut ws,
-                    )?);
+                    brackets.push((k, index, grid.at(i - 1), grid.at(i + 1)));
                 }
             }
         }
-        all.push(peaks);
+    }
+    let peaks = refine_all(engine, &brackets)?;
+    let mut all = vec![Vec::new(); indices.len()];
+    for (&(k, ..), peak) in brackets.iter().zip(peaks) {
+        all[k].push(peak);
     }
     Ok(all)
 }
@@ -311,43 +314,100 @@ fn edge_peak(
     })
 }
 
-fn refine(
+/// Golden-section search of each bracket `(_, output index, a, b)` for the maximum of |H|
+/// to a relative width of [`TOLERANCE`]. The searches run side by side: each round solves
+/// the next point of every search still narrowing in one call of
+/// [`FrfEngine::outputs_at`] (one SIMD lane each), so a search's sequence of points, and
+/// its peak, are exactly those it would have alone.
+fn refine_all(
     engine: &FrfEngine,
-    index: usize,
-    mut a: f64,
-    mut b: f64,
-    ws: &mut Workspace,
-) -> Result<Peak, SingularAt> {
-    let inv_phi = (5f64.sqrt() - 1.0) / 2.0;
-    let mut c = b - inv_phi * (b - a);
-    let mut d = a + inv_phi * (b - a);
-    let mut fc = engine.output(c, index, ws)?.norm();
-    let mut fd = engine.output(d, index, ws)?.norm();
-    while (b - a) > TOLERANCE * (a + b) * 0.5 {
-        if fc >= fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - inv_phi * (b - a);
-            fc = engine.output(c, index, ws)?.norm();
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + inv_phi * (b - a);
-            fd = engine.output(d, index, ws)?.norm();
-        }
+    brackets: &[(usize, usize, f64, f64)],
+) -> Result<Vec<Peak>, SingularAt> {
+    struct Search {
+        index: usize,
+        a: f64,
+        b: f64,
+        c: f64,
+        d: f64,
+        fc: f64,
+        fd: f64,
+        /// Which of c, d the pending point is (true: c).
+        at_c: bool,
     }
-    let f = 0.5 * (a + b);
-    let h = engine.output(f, index, ws)?;
-    let at_rate_switch = engine
-        .switching_frequencies()
+    let inv_phi = (5f64.sqrt() - 1.0) / 2.0;
+    let mut searches: Vec<Search> = brackets
         .iter()
-        .any(|&s| (f - s).abs() <= 1e-6 * s);
-    Ok(Peak {
-        frequency_hz: f,
-        magnitude: h.norm(),
-        phase_deg: h.arg().to_degrees(),
-        at_rate_switch,
-    })
+        .map(|&(_, index, a, b)| Search {
+            index,
+            a,
+            b,
+            c: b - inv_phi * (b - a),
+            d: a + inv_phi * (b - a),
+            fc: 0.0,
+            fd: 0.0,
+            at_c: true,
+        })
+        .collect();
+    let mut points: Vec<(f64, usize)> = Vec::with_capacity(2 * searches.len());
+    let mut values = vec![Complex::new(0.0, 0.0); 2 * searches.len()];
+    for s in &searches {
+        points.push((s.c, s.index));
+        points.push((s.d, s.index));
+    }
+    engine.outputs_at(&points, &mut values)?;
+    for (s, v) in searches.iter_mut().zip(values.chunks_exact(2)) {
+        s.fc = v[0].norm();
+        s.fd = v[1].norm();
+    }
+    let narrowing = |s: &Search| (s.b - s.a) > TOLERANCE * (s.a + s.b) * 0.5;
+    let mut active: Vec<usize> = (0..searches.len())
+        .filter(|&j| narrowing(&searches[j]))
+        .collect();
+    while !active.is_empty() {
+        points.clear();
+        for &j in &active {
+            let s = &mut searches[j];
+            if s.fc >= s.fd {
+                s.b = s.d;
+                s.d = s.c;
+                s.fd = s.fc;
+                s.c = s.b - inv_phi * (s.b - s.a);
+                s.at_c = true;
+                points.push((s.c, s.index));
+            } else {
+                s.a = s.c;
+                s.c = s.d;
+                s.fc = s.fd;
+                s.d = s.a + inv_phi * (s.b - s.a);
+                s.at_c = false;
+                points.push((s.d, s.index));
+            }
+        }
+        engine.outputs_at(&points, &mut values)?;
+        for (&j, v) in active.iter().zip(&values) {
+            let s = &mut searches[j];
+            if s.at_c {
+                s.fc = v.norm();
+            } else {
+                s.fd = v.norm();
+            }
+        }
+        active.retain(|&j| narrowing(&searches[j]));
+    }
+    points.clear();
+    points.extend(searches.iter().map(|s| (0.5 * (s.a + s.b), s.index)));
+    engine.outputs_at(&points, &mut values)?;
+    Ok(points
+        .iter()
+        .zip(&values)
+        .map(|(&(f, _), h)| Peak {
+            frequency_hz: f,
+            magnitude: h.norm(),
+            phase_deg: h.arg().to_degrees(),
+            at_rate_switch: engine
+                .switching_frequencies()
+                .iter()
+                .any(|&s| (f - s).abs() <= 1e-6 * s),
+        })
+        .collect())
 }

@@ -12,6 +12,7 @@ use crate::analysis::decoupled::DecoupledEstimate;
 use crate::analysis::frf::{FrfEngine, LoadShape, SingularAt};
 use crate::analysis::peaks::{refined_peaks_of, Peak};
 use crate::model::{DampingCase, Model, Network, Probe};
+use rayon::prelude::*;
 
 use super::design::DesignSpace;
 use super::problem::{ConstraintKind, Measure, MeasureKind, RoadInput};
@@ -132,20 +133,34 @@ pub fn measure_values(
     engine: &FrfEngine,
     wanted: &[(usize, &Measure, f64)],
 ) -> Result<Vec<MeasureValue>, SingularAt> {
-    let mut peaks: Vec<Option<Vec<Peak>>> = vec![None; wanted.len()];
+    // The peak measures grouped by band, each group one scan; the groups' scans are
+    // independent, so they run side by side (a warm-started chain of SLP steps, such as the
+    // ε-front's, then uses a core the rest of the job leaves idle).
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut grouped = vec![false; wanted.len()];
     for (i, (_, m, _)) in wanted.iter().enumerate() {
-        if m.kind != MeasureKind::Peak || peaks[i].is_some() {
+        if m.kind != MeasureKind::Peak || grouped[i] {
             continue;
         }
         let group: Vec<usize> = (i..wanted.len())
             .filter(|&j| wanted[j].1.kind == MeasureKind::Peak && wanted[j].1.band_hz == m.band_hz)
             .collect();
-        let indices: Vec<usize> = group.iter().map(|&j| wanted[j].0).collect();
-        let (lo, hi) = m.band_hz;
-        for (j, p) in group
-            .into_iter()
-            .zip(refined_peaks_of(engine, &indices, lo, hi)?)
-        {
+        for &j in &group {
+            grouped[j] = true;
+        }
+        groups.push(group);
+    }
+    let scans: Vec<Result<Vec<Vec<Peak>>, SingularAt>> = groups
+        .par_iter()
+        .map(|group| {
+            let indices: Vec<usize> = group.iter().map(|&j| wanted[j].0).collect();
+            let (lo, hi) = wanted[group[0]].1.band_hz;
+            refined_peaks_of(engine, &indices, lo, hi)
+        })
+        .collect();
+    let mut peaks: Vec<Option<Vec<Peak>>> = vec![None; wanted.len()];
+    for (group, scan) in groups.iter().zip(scans) {
+        for (&j, p) in group.iter().zip(scan?) {
             peaks[j] = Some(p);
         }
     }

@@ -98,3 +98,117 @@ fn every_lane_width_matches_the_one_point_path() {
         }
     }
 }
+
+/// Every study's engine under all its load cases at once (the general path the optimiser's
+/// measures use), each case once as written and once with every damper on end bushes given
+/// a rate (so the Maxwell terms are live where the study has such dampers).
+fn general_engines(study: &Study) -> Vec<FrfEngine> {
+    use crate::analysis::frf::LoadShape;
+    let model = study.model();
+    let shapes: Vec<LoadShape> = study
+        .load_cases
+        .iter()
+        .map(|c| LoadShape::of(&model, &study.network, c))
+        .collect();
+    let mut engines = Vec::new();
+    for case in &study.cases {
+        let mut damped = case.clone();
+        for r in &mut damped.rates {
+            if r.series_stiffness.is_some() && r.rate == 0.0 {
+                r.rate = 17.5;
+            }
+        }
+        for c in [case, &damped] {
+            engines.push(FrfEngine::with_loads(
+                &model,
+                &study.network,
+                c,
+                &shapes,
+                &study.outputs,
+            ));
+        }
+    }
+    engines
+}
+
+fn same_bits(a: Complex<f64>, b: Complex<f64>, at: &str) {
+    assert_eq!(a.re.to_bits(), b.re.to_bits(), "{at}");
+    assert_eq!(a.im.to_bits(), b.im.to_bits(), "{at}");
+}
+
+/// The general path's SIMD sweep of a few outputs (`sweep_outputs_into`, what the peak
+/// scans call) gives the one-point path's bits, on every study under all its load cases,
+/// with and without live series dampers, across a rate switch and a ragged last group.
+#[test]
+fn general_sweeps_match_the_one_point_path() {
+    let mut freqs: Vec<f64> = (0..91).map(|i| 0.05 + 0.331 * i as f64).collect();
+    freqs.extend([3.0, 2.999_999_999, 1e-3, 2.5]);
+    for study in studies() {
+        for e in general_engines(&study) {
+            let no = e.output_count();
+            // All outputs, then a few spread over the loads (as a scan asks).
+            let few: Vec<usize> = (0..no).step_by(3).collect();
+            for indices in [(0..no).collect::<Vec<_>>(), few] {
+                let m = indices.len();
+                let mut got = vec![Complex::new(0.0, 0.0); freqs.len() * m];
+                e.sweep_outputs_into(&freqs, &indices, &mut got)
+                    .expect("sweep");
+                let mut ws = e.workspace();
+                for (p, &f) in freqs.iter().enumerate() {
+                    for (k, &i) in indices.iter().enumerate() {
+                        let want = e.output(f, i, &mut ws).expect("point");
+                        same_bits(got[p * m + k], want, &format!("{} {f} Hz #{i}", study.name));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `outputs_at` — each lane its own frequency and output, what the peak refinement's
+/// side-by-side golden-section searches call — gives [`FrfEngine::output`]'s bits for every
+/// pair, on the lockstep engines and the general ones, for 1 to 19 pairs (every lane width).
+#[test]
+fn outputs_at_match_output_at_each_pair() {
+    for study in studies() {
+        let model = study.model();
+        let load = model.unit_load_vector(&study.network, study.load.at);
+        let mut engines = general_engines(&study);
+        for case in &study.cases {
+            engines.push(FrfEngine::new(
+                &model,
+                &study.network,
+                case,
+                &load,
+                &study.outputs,
+            ));
+        }
+        for e in engines {
+            let no = e.output_count();
+            if no == 0 {
+                continue;
+            }
+            let mut ws = e.workspace();
+            for count in [1, 2, 5, 8, 9, 16, 19] {
+                let points: Vec<(f64, usize)> = (0..count)
+                    .map(|j| {
+                        (
+                            0.7 + 1.37 * j as f64 + 0.01 * count as f64,
+                            (j * 7 + count) % no,
+                        )
+                    })
+                    .collect();
+                let mut got = vec![Complex::new(0.0, 0.0); count];
+                e.outputs_at(&points, &mut got).expect("outputs_at");
+                for (g, &(f, i)) in got.iter().zip(&points) {
+                    let want = e.output(f, i, &mut ws).expect("point");
+                    same_bits(
+                        *g,
+                        want,
+                        &format!("{} {count} pairs, {f} Hz #{i}", study.name),
+                    );
+                }
+            }
+        }
+    }
+}

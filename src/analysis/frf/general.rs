@@ -7,7 +7,7 @@
 use nalgebra::Complex;
 
 use super::shapes::{ForceTerm, GroundTerms, LoadShape};
-use super::{omega, row_major, FrfEngine, SingularAt, Workspace};
+use super::{omega, row_major, FrfEngine, SingularAt, Workspace, MAX_LOADS};
 use crate::model::{DampingCase, Model, Network, Probe, ProbeTarget, RateSchedule};
 
 impl FrfEngine {
@@ -109,7 +109,12 @@ impl FrfEngine {
     /// Load `l`'s right-hand side at its amplitude (a road's through its tyres' k*), written
     /// through `set(i, value)`.
     #[inline(always)]
-    fn load_rhs(&self, l: usize, f_hz: f64, mut set: impl FnMut(usize, Complex<f64>, bool)) {
+    pub(super) fn load_rhs(
+        &self,
+        l: usize,
+        f_hz: f64,
+        mut set: impl FnMut(usize, Complex<f64>, bool),
+    ) {
         let load = &self.loads[l];
         let s = load.amplitude(f_hz);
         for i in 0..self.n {
@@ -121,7 +126,7 @@ impl FrfEngine {
     /// Probe `o` under load `l` from that load's displacements `x`: (iω)^order · cᵀx for a
     /// motion, Σ k*·(bᵀx) for a force, plus what it reads of the moving ground.
     #[inline(always)]
-    fn project_general(
+    pub(super) fn project_general(
         &self,
         l: usize,
         o: usize,
@@ -277,6 +282,3 @@ impl FrfEngine {
         Ok(())
     }
 }
-
-/// Loads [`FrfEngine::outputs_general_of`] solves together (a stack array, no allocation).
-const MAX_LOADS: usize = 8;

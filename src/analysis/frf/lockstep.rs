@@ -69,7 +69,10 @@ impl FrfEngine {
     /// Z and the load for the `L::WIDTH` points `fs`, one per lane, solved in lockstep;
     /// ω per lane and the displacements, or `None` at a zero pivot in any lane.
     #[inline(always)]
-    fn solve_lanes<L: Lanes, const N: usize>(&self, fs: &[f64]) -> Option<(L, [Cx<L>; N])> {
+    pub(super) fn solve_lanes<L: Lanes, const N: usize>(
+        &self,
+        fs: &[f64],
+    ) -> Option<(L, [Cx<L>; N])> {
         let k = rows::<N>(&self.stiffness);
         let m = rows::<N>(&self.mass);
         let h = rows::<N>(&self.hysteretic);

@@ -34,6 +34,8 @@ pub(crate) trait Lanes: Copy {
     fn load(xs: &[f64]) -> Self;
     /// The lanes into `out[..WIDTH]`.
     fn write(self, out: &mut [f64]);
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
     fn mul(self, o: Self) -> Self;
     fn div(self, o: Self) -> Self;
     /// `self · b + c`, rounded once.
@@ -75,6 +77,14 @@ impl Lanes for f64 {
     #[inline(always)]
     fn write(self, out: &mut [f64]) {
         out[0] = self;
+    }
+    #[inline(always)]
+    fn add(self, o: f64) -> f64 {
+        self + o
+    }
+    #[inline(always)]
+    fn sub(self, o: f64) -> f64 {
+        self - o
     }
     #[inline(always)]
     fn mul(self, o: f64) -> f64 {
@@ -148,6 +158,14 @@ impl<L: Lanes> Lanes for Pair<L> {
     fn write(self, out: &mut [f64]) {
         self.0.write(out);
         self.1.write(&mut out[L::WIDTH..]);
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Pair(self.0.add(o.0), self.1.add(o.1))
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Pair(self.0.sub(o.0), self.1.sub(o.1))
     }
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
@@ -303,6 +321,18 @@ pub(crate) fn solve_lockstep<L: Lanes, const N: usize>(
     a: &mut [[Cx<L>; N]; N],
     b: &mut [Cx<L>; N],
 ) -> bool {
+    solve_lockstep_many(a, std::slice::from_mut(b))
+}
+
+/// [`solve_lockstep`] with several right-hand sides on one factorisation (several load
+/// cases at one frequency per lane): each column of `b` sees, in the same order, the
+/// operations a single right-hand side sees — those of `linalg::solve_many_in_place` on
+/// that column — so every column's bits are those of a one-column solve.
+#[inline(always)]
+pub(crate) fn solve_lockstep_many<L: Lanes, const N: usize>(
+    a: &mut [[Cx<L>; N]; N],
+    b: &mut [[Cx<L>; N]],
+) -> bool {
     const { assert!(N <= 8, "solve_lockstep unrolls up to 8 DOFs") };
     macro_rules! forward {
         ($($k:literal)*) => {
@@ -314,7 +344,9 @@ pub(crate) fn solve_lockstep<L: Lanes, const N: usize>(
     macro_rules! back {
         ($($k:literal)*) => {
             $( if $k < N {
-                substitute::<L, N, $k>(a, b);
+                for b in b.iter_mut() {
+                    substitute::<L, N, $k>(a, b);
+                }
             } )*
         };
     }
@@ -345,7 +377,7 @@ macro_rules! unrolled {
 #[inline(always)]
 fn eliminate<L: Lanes, const N: usize, const K: usize>(
     a: &mut [[Cx<L>; N]; N],
-    b: &mut [Cx<L>; N],
+    b: &mut [[Cx<L>; N]],
 ) -> bool {
     let mut best = a[K][K].norm_sqr();
     let mut p = L::splat(K as f64);
@@ -368,9 +400,11 @@ fn eliminate<L: Lanes, const N: usize, const K: usize>(
                     a[K][c] = Cx::select(m, y, x);
                     a[r][c] = Cx::select(m, x, y);
                 });
-                let (x, y) = (b[K], b[r]);
-                b[K] = Cx::select(m, y, x);
-                b[r] = Cx::select(m, x, y);
+                for b in b.iter_mut() {
+                    let (x, y) = (b[K], b[r]);
+                    b[K] = Cx::select(m, y, x);
+                    b[r] = Cx::select(m, x, y);
+                }
             }
         });
     }
@@ -383,12 +417,16 @@ fn eliminate<L: Lanes, const N: usize, const K: usize>(
             unrolled!(c in K + 1, N => {
                 a[r][c] = a[r][c].sub_mul(f, a[K][c]);
             });
-            b[r] = b[r].sub_mul(f, b[K]);
+            for b in b.iter_mut() {
+                b[r] = b[r].sub_mul(f, b[K]);
+            }
         } else if !L::all(skip) {
             unrolled!(c in K + 1, N => {
                 a[r][c] = Cx::select(skip, a[r][c], a[r][c].sub_mul(f, a[K][c]));
             });
-            b[r] = Cx::select(skip, b[r], b[r].sub_mul(f, b[K]));
+            for b in b.iter_mut() {
+                b[r] = Cx::select(skip, b[r], b[r].sub_mul(f, b[K]));
+            }
         }
     });
     true

@@ -42,6 +42,14 @@ impl Lanes for Avx2 {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
     }
     #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Avx2(unsafe { _mm256_add_pd(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Avx2(unsafe { _mm256_sub_pd(self.0, o.0) })
+    }
+    #[inline(always)]
     fn mul(self, o: Self) -> Self {
         Avx2(unsafe { _mm256_mul_pd(self.0, o.0) })
     }
@@ -105,6 +113,14 @@ impl Lanes for Avx512 {
     fn write(self, out: &mut [f64]) {
         let out: &mut [f64; 8] = (&mut out[..8]).try_into().expect("8 lanes");
         unsafe { _mm512_storeu_pd(out.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Avx512(unsafe { _mm512_add_pd(self.0, o.0) })
+    }
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Avx512(unsafe { _mm512_sub_pd(self.0, o.0) })
     }
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
