@@ -18,6 +18,7 @@
 //! `commands::mounts`.
 
 use nalgebra::{Complex, DMatrix};
+use rayon::prelude::*;
 
 use super::problem::{ConstraintKind, MeasureKind};
 use crate::analysis::frf::{GroundTerms, SingularAt};
@@ -60,6 +61,7 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
         (m, n, c, d)
     };
     (0..x.len())
+        .into_par_iter()
         .map(|j| {
             let h = 1e-6;
             let (mut up, mut um) = (u.clone(), u.clone());
@@ -284,8 +286,10 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
         } else {
             (1.0, vec![0.0; n])
         };
-        points
-            .iter()
+        // Each point is its own solve: side by side (the SLP chains of the ε-front wait on
+        // these), collected in order so the first singular point is the one reported.
+        let each: Vec<Result<Vec<f64>, SingularAt>> = points
+            .par_iter()
             .map(|&(f, _)| {
                 let (h, g) = response_gradient(ev, &a, &d, probe, f)?;
                 let m = h.norm();
@@ -296,7 +300,8 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                     })
                     .collect())
             })
-            .collect()
+            .collect();
+        each.into_iter().collect()
     };
     let om = &problem.objective.measure;
     let u = ev.space.to_unit(x);
