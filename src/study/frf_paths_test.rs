@@ -143,6 +143,7 @@ fn same_bits(a: Complex<f64>, b: Complex<f64>, at: &str) {
 fn general_sweeps_match_the_one_point_path() {
     let mut freqs: Vec<f64> = (0..91).map(|i| 0.05 + 0.331 * i as f64).collect();
     freqs.extend([3.0, 2.999_999_999, 1e-3, 2.5]);
+    let mut simd_sweeps = 0;
     for study in studies() {
         for e in general_engines(&study) {
             let no = e.output_count();
@@ -150,19 +151,51 @@ fn general_sweeps_match_the_one_point_path() {
             let few: Vec<usize> = (0..no).step_by(3).collect();
             for indices in [(0..no).collect::<Vec<_>>(), few] {
                 let m = indices.len();
+                let check = |got: &[Complex<f64>], width: &str| {
+                    let mut ws = e.workspace();
+                    for (p, &f) in freqs.iter().enumerate() {
+                        for (k, &i) in indices.iter().enumerate() {
+                            let want = e.output(f, i, &mut ws).expect("point");
+                            let at = format!("{} {width} {f} Hz #{i}", study.name);
+                            same_bits(got[p * m + k], want, &at);
+                        }
+                    }
+                };
                 let mut got = vec![Complex::new(0.0, 0.0); freqs.len() * m];
                 e.sweep_outputs_into(&freqs, &indices, &mut got)
                     .expect("sweep");
-                let mut ws = e.workspace();
-                for (p, &f) in freqs.iter().enumerate() {
-                    for (k, &i) in indices.iter().enumerate() {
-                        let want = e.output(f, i, &mut ws).expect("point");
-                        same_bits(got[p * m + k], want, &format!("{} {f} Hz #{i}", study.name));
+                check(&got, "widest");
+                #[cfg(target_arch = "x86_64")]
+                {
+                    use std::arch::is_x86_feature_detected as has;
+                    if has!("avx2") && has!("fma") {
+                        // SAFETY: the CPU has AVX2 and FMA.
+                        let r = unsafe { e.general_sweep_avx2(&freqs, &indices, &mut got) };
+                        if let Some(r) = r {
+                            r.expect("sweep");
+                            check(&got, "2 × AVX2");
+                            simd_sweeps += 1;
+                        }
+                    }
+                    if has!("avx512f") && has!("fma") {
+                        // SAFETY: the CPU has AVX-512F and FMA.
+                        let r = unsafe { e.general_sweep_avx512(&freqs, &indices, &mut got) };
+                        if let Some(r) = r {
+                            r.expect("sweep");
+                            check(&got, "2 × AVX-512");
+                            simd_sweeps += 1;
+                        }
                     }
                 }
             }
         }
     }
+    // Every study here has at most 8 DOFs: on an x86 CPU with AVX2 the lanes did run.
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        assert!(simd_sweeps > 0);
+    }
+    let _ = simd_sweeps;
 }
 
 /// `outputs_at` — each lane its own frequency and output, what the peak refinement's
@@ -199,14 +232,22 @@ fn outputs_at_match_output_at_each_pair() {
                     })
                     .collect();
                 let mut got = vec![Complex::new(0.0, 0.0); count];
+                let mut check = |got: &[Complex<f64>], width: &str| {
+                    for (g, &(f, i)) in got.iter().zip(&points) {
+                        let want = e.output(f, i, &mut ws).expect("point");
+                        let at = format!("{} {width} {count} pairs, {f} Hz #{i}", study.name);
+                        same_bits(*g, want, &at);
+                    }
+                };
                 e.outputs_at(&points, &mut got).expect("outputs_at");
-                for (g, &(f, i)) in got.iter().zip(&points) {
-                    let want = e.output(f, i, &mut ws).expect("point");
-                    same_bits(
-                        *g,
-                        want,
-                        &format!("{} {count} pairs, {f} Hz #{i}", study.name),
-                    );
+                check(&got, "widest");
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+                {
+                    // SAFETY: the CPU has AVX2 and FMA.
+                    unsafe { e.outputs_at_avx2(&points, &mut got) }.expect("outputs_at");
+                    check(&got, "2 × AVX2");
                 }
             }
         }

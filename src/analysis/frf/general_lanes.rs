@@ -22,7 +22,7 @@ use nalgebra::Complex;
 use super::{omega, project, FrfEngine, SingularAt, MAX_LOADS};
 use crate::linalg::lanes::{solve_lockstep_many, Cx, Lanes, MAX_WIDTH};
 #[cfg(target_arch = "x86_64")]
-use crate::linalg::lanes::{Avx512, Pair};
+use crate::linalg::lanes::{Avx2, Avx512, Pair};
 
 /// Largest model the general lockstep path solves (each size is a compiled copy).
 const GENERAL_MAX_DOF: usize = 8;
@@ -130,6 +130,10 @@ impl FrfEngine {
                     }
                 };
             }
+            if has!("avx2") && has!("fma") {
+                // SAFETY: the CPU has AVX2 and FMA.
+                return unsafe { self.outputs_at_avx2(points, out) };
+            }
         }
         self.outputs_at_points(points, out)
     }
@@ -174,6 +178,18 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
         self.outputs_at_sized::<Avx512>(points, out)
+    }
+
+    /// Eight pairs at a time in two interleaved AVX2 groups (public to the crate for the
+    /// test that runs every width this CPU has).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(crate) fn outputs_at_avx2(
+        &self,
+        points: &[(f64, usize)],
+        out: &mut [Complex<f64>],
+    ) -> Result<(), SingularAt> {
+        self.outputs_at_sized::<Pair<Avx2>>(points, out)
     }
 
     #[inline(always)]
@@ -288,6 +304,10 @@ impl FrfEngine {
                 // SAFETY: the CPU has AVX-512F and FMA.
                 return unsafe { self.general_sweep_avx512(fs, indices, out) };
             }
+            if has!("avx2") && has!("fma") {
+                // SAFETY: the CPU has AVX2 and FMA.
+                return unsafe { self.general_sweep_avx2(fs, indices, out) };
+            }
         }
         let _ = (fs, indices, out);
         None
@@ -295,14 +315,36 @@ impl FrfEngine {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f,fma")]
-    fn general_sweep_avx512(
+    pub(crate) fn general_sweep_avx512(
         &self,
         fs: &[f64],
         indices: &[usize],
         out: &mut [Complex<f64>],
     ) -> Option<Result<(), SingularAt>> {
+        // A lockstep engine's one-point path is the fused one (`lockstep`), not this.
+        if self.lockstep {
+            return None;
+        }
         let loads = Loads::of(indices.iter().copied(), self.probes.len())?;
         sized8!(self.n, N => self.general_sweep_lanes::<Pair<Avx512>, N>(fs, indices, &loads, out))
+    }
+
+    /// [`Self::general_sweep_chunk`] in two interleaved AVX2 groups, eight points at a time
+    /// (public to the crate for the test that runs every width this CPU has).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    pub(crate) fn general_sweep_avx2(
+        &self,
+        fs: &[f64],
+        indices: &[usize],
+        out: &mut [Complex<f64>],
+    ) -> Option<Result<(), SingularAt>> {
+        // A lockstep engine's one-point path is the fused one (`lockstep`), not this.
+        if self.lockstep {
+            return None;
+        }
+        let loads = Loads::of(indices.iter().copied(), self.probes.len())?;
+        sized8!(self.n, N => self.general_sweep_lanes::<Pair<Avx2>, N>(fs, indices, &loads, out))
     }
 
     /// Groups of `L::WIDTH` points in lockstep; a short last group padded with copies of its
