@@ -21,7 +21,7 @@ use nalgebra::{Complex, DMatrix};
 use rayon::prelude::*;
 
 use super::problem::{ConstraintKind, MeasureKind};
-use crate::analysis::frf::{GroundTerms, SingularAt};
+use crate::analysis::frf::{GroundTerms, LoadShape, SingularAt};
 use crate::model::{CaseDamping, DampingCase, Model, Network, Quantity};
 
 use super::evaluate::{Assembled, Evaluation, Evaluator, MeasureValue};
@@ -48,7 +48,24 @@ struct MatrixDerivative {
     hysteretic: DMatrix<f64>,
     plus: (Model, Network, DampingCase, CaseDamping),
     minus: (Model, Network, DampingCase, CaseDamping),
+    /// Each side's series dampers as (b bᵀ, rate), taken once (every point reuses them).
+    series: (SeriesTerms, SeriesTerms),
     step: f64,
+}
+
+/// A design's dampers on end bushes: b_j b_jᵀ (complex) and the rate, in the model's order.
+type SeriesTerms = Vec<(DMatrix<C64>, crate::model::RateSchedule)>;
+
+/// [`SeriesTerms`] of `model` under `damping`.
+fn series_terms(model: &Model, damping: &CaseDamping) -> SeriesTerms {
+    damping
+        .series_dampers()
+        .iter()
+        .map(|d| {
+            let b = model.incidence[d.connector].map(|v| C64::new(v, 0.0));
+            (&b * b.transpose(), d.rate)
+        })
+        .collect()
 }
 
 fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
@@ -70,7 +87,12 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
             um[j] = (u[j] - h).max(0.0);
             let step = up[j] - um[j];
             let (plus, minus) = (side(&up), side(&um));
+            let series = (
+                series_terms(&plus.0, &plus.3),
+                series_terms(&minus.0, &minus.3),
+            );
             MatrixDerivative {
+                series,
                 mass: (&plus.0.mass - &minus.0.mass) / step,
                 stiffness: (&plus.0.stiffness - &minus.0.stiffness) / step,
                 hysteretic: (&plus.0.hysteretic - &minus.0.hysteretic) / step,
@@ -83,12 +105,10 @@ fn derivatives(ev: &Evaluator, x: &[f64]) -> Vec<MatrixDerivative> {
 }
 
 /// The series dampers' part of Z at `f`: Σ k*_j(ω) b_j b_jᵀ.
-fn series_part(model: &Model, damping: &CaseDamping, f: f64) -> DMatrix<C64> {
-    let n = model.size();
+fn series_part(n: usize, terms: &SeriesTerms, f: f64) -> DMatrix<C64> {
     let mut z = DMatrix::zeros(n, n);
-    for d in damping.series_dampers() {
-        let b = model.incidence[d.connector].map(|v| C64::new(v, 0.0));
-        z += (&b * b.transpose()) * d.rate.complex_stiffness(f);
+    for (outer, rate) in terms {
+        z += outer * rate.complex_stiffness(f);
     }
     z
 }
@@ -107,7 +127,7 @@ fn dynamic_stiffness_derivative(dj: &MatrixDerivative, f: f64) -> DMatrix<C64> {
     });
     let (sp, sm) = (dj.plus.3.series_dampers(), dj.minus.3.series_dampers());
     if !sp.is_empty() || !sm.is_empty() {
-        dz += (series_part(&dj.plus.0, &dj.plus.3, f) - series_part(&dj.minus.0, &dj.minus.3, f))
+        dz += (series_part(n, &dj.series.0, f) - series_part(n, &dj.series.1, f))
             / C64::from(dj.step);
     }
     dz
@@ -119,22 +139,53 @@ fn dynamic_stiffness_derivative(dj: &MatrixDerivative, f: f64) -> DMatrix<C64> {
 /// when the design changes those connectors). Z includes the dampers on end bushes. A road
 /// load case adds yᵀ(dF) (its right-hand side is the tyres' k*·u) and the derivative of what
 /// the output reads of the moving ground.
-fn response_gradient(
-    ev: &Evaluator,
-    a: &Assembled,
-    d: &[MatrixDerivative],
-    probe: usize,
-    f: f64,
-) -> Result<(C64, Vec<C64>), SingularAt> {
-    let damping = a.model.case_damping(&a.case);
-    let z = a.model.dynamic_stiffness(&damping, f);
-    let lu = z.lu();
+/// What every gradient point of one probe shares, none of it a function of frequency: the
+/// design's damping, the probe's load shape and road terms, and each variable's road terms
+/// at the designs either side (taken once per probe, not once per point).
+struct ProbeTerms {
+    damping: CaseDamping,
+    shape: LoadShape,
+    ground: GroundTerms,
+    /// Per variable, (plus, minus); empty when the load case moves no ground.
+    sides: Vec<(GroundTerms, GroundTerms)>,
+}
+
+fn probe_terms(ev: &Evaluator, a: &Assembled, d: &[MatrixDerivative], probe: usize) -> ProbeTerms {
     let shape = a.load_shape(&ev.space.baseline, probe);
     let p = &a.probes[probe];
     let road = |m: &Model, n: &Network, c: &DampingCase| {
         GroundTerms::new(m, n, &c.rates, &shape, std::slice::from_ref(p))
     };
     let ground = road(&a.model, &a.network, &a.case);
+    let sides = if ground.is_empty() {
+        Vec::new()
+    } else {
+        d.iter()
+            .map(|dj| {
+                let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
+                (road(mp, np, cp), road(mm, nm, cm))
+            })
+            .collect()
+    };
+    ProbeTerms {
+        damping: a.model.case_damping(&a.case),
+        shape,
+        ground,
+        sides,
+    }
+}
+
+fn response_gradient(
+    a: &Assembled,
+    d: &[MatrixDerivative],
+    terms: &ProbeTerms,
+    probe: usize,
+    f: f64,
+) -> Result<(C64, Vec<C64>), SingularAt> {
+    let z = a.model.dynamic_stiffness(&terms.damping, f);
+    let lu = z.lu();
+    let (shape, ground) = (&terms.shape, &terms.ground);
+    let p = &a.probes[probe];
     let rhs = |g: &GroundTerms| {
         let amplitude = shape.amplitude(f);
         let mut load = shape.vector.map(|v| C64::new(v * amplitude, 0.0));
@@ -159,15 +210,16 @@ fn response_gradient(
     let h = s * (row.transpose() * &x)[(0, 0)] + ground.offset(0, f);
     let grads = d
         .iter()
-        .map(|dj| {
+        .enumerate()
+        .map(|(j, dj)| {
             let dz = dynamic_stiffness_derivative(dj, f);
             let mut adjoint = -s * (y.transpose() * dz * &x)[(0, 0)];
             let ((mp, np, cp, _), (mm, nm, cm, _)) = (&dj.plus, &dj.minus);
             if !ground.is_empty() {
                 // A road pushes through the tyres' k*, which the design may change: dF/dp
                 // and the force output's ground term −g·k*·u, from the designs either side.
-                let (gp, gm) = (road(mp, np, cp), road(mm, nm, cm));
-                let df = (rhs(&gp) - rhs(&gm)) / C64::from(dj.step);
+                let (gp, gm) = &terms.sides[j];
+                let df = (rhs(gp) - rhs(gm)) / C64::from(dj.step);
                 adjoint += s * (y.transpose() * df)[(0, 0)];
                 adjoint += (gp.offset(0, f) - gm.offset(0, f)) / C64::from(dj.step);
             }
@@ -192,7 +244,8 @@ pub fn magnitude_gradient(
 ) -> Result<(f64, Vec<f64>), SingularAt> {
     let a = ev.assemble(x);
     let d = derivatives(ev, x);
-    let (h, dh) = response_gradient(ev, &a, &d, probe, f)?;
+    let terms = probe_terms(ev, &a, &d, probe);
+    let (h, dh) = response_gradient(&a, &d, &terms, probe, f)?;
     let mag = h.norm();
     Ok((mag, dh.iter().map(|g| (h.conj() * g).re / mag).collect()))
 }
@@ -275,8 +328,9 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                        scale: f64,
                        normalise: bool|
      -> Result<Vec<Vec<f64>>, SingularAt> {
+        let terms = probe_terms(ev, &a, &d, probe);
         let (h0, dh0) = if normalise {
-            let (h, g) = response_gradient(ev, &a, &d, probe, 0.0)?;
+            let (h, g) = response_gradient(&a, &d, &terms, probe, 0.0)?;
             (
                 h.norm(),
                 g.iter()
@@ -291,7 +345,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
         let each: Vec<Result<Vec<f64>, SingularAt>> = points
             .par_iter()
             .map(|&(f, _)| {
-                let (h, g) = response_gradient(ev, &a, &d, probe, f)?;
+                let (h, g) = response_gradient(&a, &d, &terms, probe, f)?;
                 let m = h.norm();
                 Ok((0..n)
                     .map(|j| {
