@@ -192,7 +192,7 @@ fn response_gradient(
         g.add_rhs(f, |i, v| load[i] += v);
         load
     };
-    let load = rhs(&ground);
+    let load = rhs(ground);
     let x = lu.solve(&load).ok_or(SingularAt { frequency_hz: f })?;
     let force = p.quantity == Quantity::Force;
     let (row, s) = if force {
