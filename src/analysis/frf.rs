@@ -344,7 +344,8 @@ impl FrfEngine {
     /// The outputs `indices` alone at all `frequencies` into `out`, point-major: output
     /// `indices[k]` at point `i` is `out[i * indices.len() + k]`. The values are those of
     /// [`Self::sweep_into`], bit for bit; on the general path only the loads and outputs
-    /// asked for are solved and projected (the SIMD sweeps solve everything anyway).
+    /// asked for are solved and projected, 16 points at a time in SIMD lanes
+    /// (`general_lanes`; the lockstep engines' sweeps solve every output anyway).
     ///
     /// # Panics
     /// When `out.len() != frequencies.len() * indices.len()` or an index is out of range.
