@@ -1,8 +1,9 @@
 //! Resonance peaks, refined: never a grid sample. The local maxima of |H(f)| on a dense
 //! log-spaced grid (800 points per decade) bracket the peaks, then golden-section search
 //! narrows each bracket to a relative width of 1e-10 — every bracket of a scan at once, one
-//! SIMD lane each, each search's points exactly those it would take alone (|H| is smooth between the
-//! rate-switching frequencies, where it may jump; a peak that sits on a switch is flagged).
+//! SIMD lane each, each search's points exactly those it would take alone (|H| is smooth
+//! between the rate-switching frequencies, where it may jump; a peak that sits on a switch
+//! is flagged).
 //!
 //! The dense grid is not solved everywhere. Every 8th point is solved first; the dense points
 //! are then solved only where a maximum can hide: around each coarse local maximum, next to a
