@@ -259,16 +259,30 @@ impl FrfEngine {
     ) -> Result<(), SingularAt> {
         let width = L::WIDTH;
         let np = self.probes.len();
+        // Grouped by load (stably), so a group mostly solves one right-hand side; the values
+        // go back in the callers' order.
+        let mut order: Vec<usize> = (0..points.len()).collect();
+        order.sort_by_key(|&p| points[p].1 / np);
+        let sorted: Vec<(f64, usize)> = order.iter().map(|&p| points[p]).collect();
+        let mut values = vec![Complex::new(0.0, 0.0); sorted.len()];
         let mut xs = LaneDisplacements::new();
-        for (group, out) in points.chunks(width).zip(out.chunks_mut(width)) {
+        for (group, out) in sorted.chunks(width).zip(values.chunks_mut(width)) {
             let mut fs = [0.0; MAX_WIDTH];
-            for (l, f) in fs[..width].iter_mut().enumerate() {
-                *f = group[l.min(group.len() - 1)].0;
+            let mut reads = [0usize; MAX_WIDTH];
+            for l in 0..width {
+                let (f, index) = group[l.min(group.len() - 1)];
+                fs[l] = f;
+                reads[l] = index / np;
             }
             let loads = Loads::of(group.iter().map(|p| p.1), np);
             let solved = match loads {
                 Some(loads)
-                    if self.solve_general_lanes::<L, N>(&fs[..width], loads.ids(), &mut xs) =>
+                    if self.solve_general_lanes::<L, N>(
+                        &fs[..width],
+                        loads.ids(),
+                        Some(&reads[..width]),
+                        &mut xs,
+                    ) =>
                 {
                     for (l, (o, &(f, index))) in out.iter_mut().zip(group).enumerate() {
                         let (load, probe) = (index / np, index % np);
@@ -283,6 +297,9 @@ impl FrfEngine {
             if !solved {
                 self.outputs_at_points(group, out)?;
             }
+        }
+        for (&p, v) in order.iter().zip(values) {
+            out[p] = v;
         }
         Ok(())
     }
@@ -365,7 +382,7 @@ impl FrfEngine {
             for (l, f) in lanes[..width].iter_mut().enumerate() {
                 *f = group[l.min(group.len() - 1)];
             }
-            if !self.solve_general_lanes::<L, N>(&lanes[..width], loads.ids(), &mut xs) {
+            if !self.solve_general_lanes::<L, N>(&lanes[..width], loads.ids(), None, &mut xs) {
                 let mut ws = self.workspace();
                 for (&f, o) in group.iter().zip(out.chunks_exact_mut(m)) {
                     self.outputs_general_of(f, indices, &mut ws, o)?;
@@ -386,7 +403,10 @@ impl FrfEngine {
     /// Z with the series dampers and the right-hand sides of `loads` at the `L::WIDTH`
     /// points `fs` (one per lane), solved in lockstep into `xs`; false at a zero pivot in
     /// any lane. The operations per lane are those of `assemble_general`, `load_rhs` and
-    /// `linalg::solve_many_in_place`.
+    /// `linalg::solve_many_in_place`. With `reads` (the one load each lane reads), a lane's
+    /// other columns get a zero right-hand side instead of their own (a road's costs sines
+    /// and cosines): the factorisation is shared and each column is eliminated on its own,
+    /// so the column a lane reads has the same bits either way.
     // i, j index Z and the row-major K, M, C, H and b bᵀ alike.
     #[allow(clippy::needless_range_loop)]
     #[inline(always)]
@@ -394,6 +414,7 @@ impl FrfEngine {
         &self,
         fs: &[f64],
         loads: &[usize],
+        reads: Option<&[usize]>,
         xs: &mut LaneDisplacements,
     ) -> bool {
         let width = L::WIDTH;
@@ -447,7 +468,10 @@ impl FrfEngine {
         let mut columns = [[const { MaybeUninit::<Cx<L>>::uninit() }; N]; MAX_LOADS];
         for (column, &load) in columns.iter_mut().zip(loads) {
             let mut rhs = [[Complex::new(0.0, 0.0); N]; MAX_WIDTH];
-            for (r, &f) in rhs.iter_mut().zip(&fs[..width]) {
+            for (l, (r, &f)) in rhs.iter_mut().zip(&fs[..width]).enumerate() {
+                if reads.is_some_and(|reads| reads[l] != load) {
+                    continue;
+                }
                 self.load_rhs(load, f, |i, v, add| {
                     if add {
                         r[i] += v;
