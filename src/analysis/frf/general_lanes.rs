@@ -15,6 +15,7 @@
 //! Neighbours: part of `analysis::frf`; uses `linalg::lanes`; used by `analysis::peaks`
 //! through [`FrfEngine::outputs_at`] and by `sweep_outputs_into`.
 
+use std::cell::RefCell;
 use std::mem::MaybeUninit;
 
 use nalgebra::Complex;
@@ -46,6 +47,7 @@ macro_rules! sized8 {
 
 /// The displacements of a lane group: `x[(column · n + i) · MAX_WIDTH + lane]` (grown to
 /// the largest group solved, reused across groups).
+#[derive(Default)]
 struct LaneDisplacements {
     x: Vec<Complex<f64>>,
 }
@@ -59,6 +61,18 @@ impl LaneDisplacements {
     fn at(&self, n: usize, column: usize, i: usize, lane: usize) -> Complex<f64> {
         self.x[(column * n + i) * MAX_WIDTH + lane]
     }
+}
+
+/// Buffers of [`FrfEngine::outputs_at`] on the general path.
+#[derive(Default)]
+struct AtScratch {
+    /// The pairs' positions, by load.
+    order: Vec<usize>,
+    /// The pairs in that order.
+    sorted: Vec<(f64, usize)>,
+    /// Their values in that order.
+    values: Vec<Complex<f64>>,
+    xs: LaneDisplacements,
 }
 
 /// The distinct loads of some outputs, in first-seen order (a stack array: the refinement
@@ -117,6 +131,25 @@ impl FrfEngine {
             points.iter().all(|&(_, i)| i < self.output_count()),
             "outputs_at: index"
         );
+        // The refinement calls this once per round of its searches: the buffers are the
+        // thread's, reused (a fresh set only were this thread already inside).
+        thread_local! {
+            static SCRATCH: RefCell<AtScratch> = RefCell::new(AtScratch::default());
+        }
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => self.outputs_at_with(points, out, &mut scratch),
+            Err(_) => self.outputs_at_with(points, out, &mut AtScratch::default()),
+        })
+    }
+
+    /// [`Self::outputs_at`] with the given buffers. The SIMD copies are functions of their
+    /// own (a closure around them would be compiled without their features).
+    fn outputs_at_with(
+        &self,
+        points: &[(f64, usize)],
+        out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
+    ) -> Result<(), SingularAt> {
         #[cfg(target_arch = "x86_64")]
         if points.len() > 1 && self.lanes_fit() {
             use std::arch::is_x86_feature_detected as has;
@@ -124,17 +157,18 @@ impl FrfEngine {
                 // SAFETY: the CPU has AVX-512F and FMA.
                 return unsafe {
                     if points.len() > 8 {
-                        self.outputs_at_avx512_16(points, out)
+                        self.outputs_at_avx512_16(points, out, scratch)
                     } else {
-                        self.outputs_at_avx512_8(points, out)
+                        self.outputs_at_avx512_8(points, out, scratch)
                     }
                 };
             }
             if has!("avx2") && has!("fma") {
                 // SAFETY: the CPU has AVX2 and FMA.
-                return unsafe { self.outputs_at_avx2(points, out) };
+                return unsafe { self.outputs_at_avx2_with(points, out, scratch) };
             }
         }
+        let _ = scratch;
         self.outputs_at_points(points, out)
     }
 
@@ -166,8 +200,9 @@ impl FrfEngine {
         &self,
         points: &[(f64, usize)],
         out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
     ) -> Result<(), SingularAt> {
-        self.outputs_at_sized::<Pair<Avx512>>(points, out)
+        self.outputs_at_sized::<Pair<Avx512>>(points, out, scratch)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -176,20 +211,33 @@ impl FrfEngine {
         &self,
         points: &[(f64, usize)],
         out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
     ) -> Result<(), SingularAt> {
-        self.outputs_at_sized::<Avx512>(points, out)
+        self.outputs_at_sized::<Avx512>(points, out, scratch)
     }
 
-    /// Eight pairs at a time in two interleaved AVX2 groups (public to the crate for the
+    /// Eight pairs at a time in two interleaved AVX2 groups, with buffers of its own (for the
     /// test that runs every width this CPU has).
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(test, target_arch = "x86_64"))]
     #[target_feature(enable = "avx2,fma")]
     pub(crate) fn outputs_at_avx2(
         &self,
         points: &[(f64, usize)],
         out: &mut [Complex<f64>],
     ) -> Result<(), SingularAt> {
-        self.outputs_at_sized::<Pair<Avx2>>(points, out)
+        self.outputs_at_sized::<Pair<Avx2>>(points, out, &mut AtScratch::default())
+    }
+
+    /// Eight pairs at a time in two interleaved AVX2 groups.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn outputs_at_avx2_with(
+        &self,
+        points: &[(f64, usize)],
+        out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
+    ) -> Result<(), SingularAt> {
+        self.outputs_at_sized::<Pair<Avx2>>(points, out, scratch)
     }
 
     #[inline(always)]
@@ -197,6 +245,7 @@ impl FrfEngine {
         &self,
         points: &[(f64, usize)],
         out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
     ) -> Result<(), SingularAt> {
         let solved = if self.lockstep {
             match self.n {
@@ -209,7 +258,7 @@ impl FrfEngine {
                 _ => None,
             }
         } else {
-            sized8!(self.n, N => self.outputs_at_general::<L, N>(points, out))
+            sized8!(self.n, N => self.outputs_at_general::<L, N>(points, out, scratch))
         };
         solved.unwrap_or_else(|| self.outputs_at_points(points, out))
     }
@@ -256,16 +305,35 @@ impl FrfEngine {
         &self,
         points: &[(f64, usize)],
         out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
+    ) -> Result<(), SingularAt> {
+        self.outputs_at_grouped::<L, N>(points, out, scratch)
+    }
+
+    #[inline(always)]
+    fn outputs_at_grouped<L: Lanes, const N: usize>(
+        &self,
+        points: &[(f64, usize)],
+        out: &mut [Complex<f64>],
+        scratch: &mut AtScratch,
     ) -> Result<(), SingularAt> {
         let width = L::WIDTH;
         let np = self.probes.len();
         // Grouped by load (stably), so a group mostly solves one right-hand side; the values
         // go back in the callers' order.
-        let mut order: Vec<usize> = (0..points.len()).collect();
+        let AtScratch {
+            order,
+            sorted,
+            values,
+            xs,
+        } = scratch;
+        order.clear();
+        order.extend(0..points.len());
         order.sort_by_key(|&p| points[p].1 / np);
-        let sorted: Vec<(f64, usize)> = order.iter().map(|&p| points[p]).collect();
-        let mut values = vec![Complex::new(0.0, 0.0); sorted.len()];
-        let mut xs = LaneDisplacements::new();
+        sorted.clear();
+        sorted.extend(order.iter().map(|&p| points[p]));
+        values.clear();
+        values.resize(sorted.len(), Complex::new(0.0, 0.0));
         for (group, out) in sorted.chunks(width).zip(values.chunks_mut(width)) {
             let mut fs = [0.0; MAX_WIDTH];
             let mut reads = [0usize; MAX_WIDTH];
@@ -281,7 +349,7 @@ impl FrfEngine {
                         &fs[..width],
                         loads.ids(),
                         Some(&reads[..width]),
-                        &mut xs,
+                        xs,
                     ) =>
                 {
                     for (l, (o, &(f, index))) in out.iter_mut().zip(group).enumerate() {
@@ -298,7 +366,7 @@ impl FrfEngine {
                 self.outputs_at_points(group, out)?;
             }
         }
-        for (&p, v) in order.iter().zip(values) {
+        for (&p, &v) in order.iter().zip(values.iter()) {
             out[p] = v;
         }
         Ok(())
