@@ -1,7 +1,8 @@
 //! Exact Pareto fronts of two measures by the augmented ε-constraint method (Mavrotas 2009,
 //! AUGMECON): minimise f1 + δ·f2·(r1/r2) subject to f2 ≤ ε and the problem's constraints, for
 //! ε stepped from f2 at the f1-optimum down to f2 at the f2-optimum. Each point is solved by
-//! the SLP warm-started from its neighbour, so every front point is an optimum, not a sample;
+//! the SLP warm-started from its neighbour — two chains side by side, one from each anchor,
+//! meeting in the middle — so every front point is an optimum, not a sample;
 //! the small δ term keeps weakly dominated points off the front.
 //!
 //! Both measures are minimax: f1 = max_k h_k, f2 = max_l q_l. The scalarised objective
@@ -175,17 +176,59 @@ pub fn epsilon_front<P: BiObjective>(
     }
     let span1 = (b.first - a.first).abs().max(1e-12 * r1);
     let weights = (1.0, AUGMENT * span1 / span);
+    let interior = count.max(2) - 2;
+    // Two warm-started chains meet in the middle, side by side: one from the f1-optimum
+    // tightening ε, one from the f2-optimum loosening it.
+    let eps = |i: usize| a.second - span * i as f64 / (count - 1) as f64;
+    let step = |i: usize| Scalarised {
+        inner: problem,
+        weights,
+        offset: span1 - a.first,
+        epsilon: Some((eps(i), span)),
+    };
+    let half = interior.div_ceil(2);
+    let (down, up) = rayon::join(
+        || chain(problem, slp, &a.design, (1..=half).map(step)),
+        || {
+            chain(
+                problem,
+                slp,
+                &b.design,
+                (half + 1..=interior).rev().map(step),
+            )
+        },
+    );
+    let (down, up) = (down?, up?);
+    evaluations += down.1 + up.1;
     let mut solved = vec![a.clone()];
-    let mut previous = a.design.clone();
-    let mut last_feasible = a.design.clone();
-    for i in 1..count.max(2) - 1 {
-        let eps = a.second - span * i as f64 / (count - 1) as f64;
-        let step = Scalarised {
-            inner: problem,
-            weights,
-            offset: span1 - a.first,
-            epsilon: Some((eps, span)),
-        };
+    solved.extend(down.0);
+    solved.extend(up.0.into_iter().rev());
+    solved.push(b);
+    let points = non_dominated(&solved);
+    Ok(Front {
+        points,
+        solved,
+        conflicting: true,
+        evaluations,
+    })
+}
+
+/// A chain's solved ε points and the evaluations it spent.
+type Chain<D> = (Vec<FrontPoint<D>>, usize);
+
+/// The ε points `steps` solved in order, each warm-started from the one before, the first
+/// from `from`; the points and the evaluations spent.
+fn chain<'a, P: BiObjective + 'a>(
+    problem: &P,
+    slp: &Slp,
+    from: &P::Design,
+    steps: impl Iterator<Item = Scalarised<'a, P>>,
+) -> Result<Chain<P::Design>, OptimiseError> {
+    let mut solved = Vec::new();
+    let mut evaluations = 0;
+    let mut previous = from.clone();
+    let mut last_feasible = from.clone();
+    for step in steps {
         let o = slp.minimise(&step, &previous, &mut NoProgress)?;
         evaluations += o.evaluations;
         let (best, spent) = restore(problem, o.best, &last_feasible)?;
@@ -196,14 +239,7 @@ pub fn epsilon_front<P: BiObjective>(
         previous = best.clone();
         solved.push(point(problem, best));
     }
-    solved.push(b);
-    let points = non_dominated(&solved);
-    Ok(Front {
-        points,
-        solved,
-        conflicting: true,
-        evaluations,
-    })
+    Ok((solved, evaluations))
 }
 
 /// Most bisection steps of [`restore`].

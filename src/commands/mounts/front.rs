@@ -2,8 +2,8 @@
 //! augmented ε-constraint sweep of [`crate::optimise::front`], every point an optimum of the
 //! full constrained problem. The anchors (each measure's own constrained optimum) are
 //! multi-started from the main job's starts; the ε points are warm-started from their
-//! neighbour. Every design the sweep evaluated, and a space-filling sample, form the cloud
-//! the plot draws behind the front.
+//! neighbour, in two chains (one from each anchor) side by side. Every design the sweep
+//! evaluated, and a space-filling sample, form the cloud the plot draws behind the front.
 //!
 //! Neighbours: the SLP and multi-start of `optimise`; called by [`super::run`]; drawn by
 //! [`super::plots`].
@@ -337,6 +337,14 @@ pub fn front(
         (hypervolume(&pairs, reference), reference)
     });
     let mut cloud = fp.seen.into_inner().unwrap_or_default();
+    // The two halves of the ε-chain run side by side, so the designs arrive interleaved:
+    // ordered by design, the cloud is the same on any thread count.
+    cloud.sort_by(|p, q| {
+        let key = p.x.iter().zip(&q.x).map(|(a, b)| a.total_cmp(b));
+        key.chain([p.first.total_cmp(&q.first), p.second.total_cmp(&q.second)])
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     cloud.extend(prepared.sample);
     Ok(FrontRun {
         spec: spec.clone(),
