@@ -307,16 +307,6 @@ impl FrfEngine {
         out: &mut [Complex<f64>],
         scratch: &mut AtScratch,
     ) -> Result<(), SingularAt> {
-        self.outputs_at_grouped::<L, N>(points, out, scratch)
-    }
-
-    #[inline(always)]
-    fn outputs_at_grouped<L: Lanes, const N: usize>(
-        &self,
-        points: &[(f64, usize)],
-        out: &mut [Complex<f64>],
-        scratch: &mut AtScratch,
-    ) -> Result<(), SingularAt> {
         let width = L::WIDTH;
         let np = self.probes.len();
         // Grouped by load (stably), so a group mostly solves one right-hand side; the values
@@ -406,12 +396,7 @@ impl FrfEngine {
         indices: &[usize],
         out: &mut [Complex<f64>],
     ) -> Option<Result<(), SingularAt>> {
-        // A lockstep engine's one-point path is the fused one (`lockstep`), not this.
-        if self.lockstep {
-            return None;
-        }
-        let loads = Loads::of(indices.iter().copied(), self.probes.len())?;
-        sized8!(self.n, N => self.general_sweep_lanes::<Pair<Avx512>, N>(fs, indices, &loads, out))
+        self.general_sweep_sized::<Pair<Avx512>>(fs, indices, out)
     }
 
     /// [`Self::general_sweep_chunk`] in two interleaved AVX2 groups, eight points at a time
@@ -424,12 +409,23 @@ impl FrfEngine {
         indices: &[usize],
         out: &mut [Complex<f64>],
     ) -> Option<Result<(), SingularAt>> {
-        // A lockstep engine's one-point path is the fused one (`lockstep`), not this.
+        self.general_sweep_sized::<Pair<Avx2>>(fs, indices, out)
+    }
+
+    /// The general sweep at lanes `L`: `None` on a lockstep engine (whose one-point path is
+    /// the fused one, `lockstep`), above [`GENERAL_MAX_DOF`] or [`MAX_LOADS`].
+    #[inline(always)]
+    fn general_sweep_sized<L: Lanes>(
+        &self,
+        fs: &[f64],
+        indices: &[usize],
+        out: &mut [Complex<f64>],
+    ) -> Option<Result<(), SingularAt>> {
         if self.lockstep {
             return None;
         }
         let loads = Loads::of(indices.iter().copied(), self.probes.len())?;
-        sized8!(self.n, N => self.general_sweep_lanes::<Pair<Avx2>, N>(fs, indices, &loads, out))
+        sized8!(self.n, N => self.general_sweep_lanes::<L, N>(fs, indices, &loads, out))
     }
 
     /// Groups of `L::WIDTH` points in lockstep; a short last group padded with copies of its
