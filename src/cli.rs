@@ -161,7 +161,9 @@ pub enum Command {
         #[command(flatten)]
         common: Common,
         /// Linear grid START:STOP:POINTS in Hz, instead of the study's grid.
-        #[arg(long, value_parser = FrequencyGrid::parse_linear)]
+        // A value that starts with `-` (`-1:30:10`) is a grid to refuse with its reason,
+        // not an unknown flag `-1`.
+        #[arg(long, value_parser = FrequencyGrid::parse_linear, allow_hyphen_values = true)]
         grid: Option<FrequencyGrid>,
         /// Only this load case (`excitation` is [excitation]) [default: every load case].
         #[arg(long)]

@@ -2,20 +2,18 @@
 //! model's restraint, exactly as the jobs do before they run — and write nothing. A
 //! powertrain study (one with a `[powertrain]` table) is checked as one.
 //!
-//! Neighbours: uses `study`; used by `main.rs`.
+//! Neighbours: uses `study`, `commands::summary`; used by `main.rs`.
 
 use std::path::Path;
 
+use super::JobError;
 use crate::study::powertrain::PowertrainStudy;
 use crate::study::{Study, StudyError};
 use crate::units::UnitSystem;
 
 /// One line saying what the valid study holds, or the located error of the first thing wrong.
 pub fn check(path: &Path) -> Result<String, StudyError> {
-    let src = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let src = crate::study::read_study_text(path)?;
     if is_powertrain(&src) {
         let s = PowertrainStudy::from_str(path, &src)?;
         let variables = s.layout.as_ref().map_or(0, |l| l.problem.variables.len());
@@ -31,6 +29,12 @@ pub fn check(path: &Path) -> Result<String, StudyError> {
         ));
     }
     let s = Study::from_str(path, &src)?;
+    // What `summary` refuses once it has computed its quantities (a seed naming nothing any
+    // command computes, a derived quantity's unknown operand) is bad input too: `check` runs
+    // that computation, in memory, so it passes nothing a job then refuses.
+    if let Err(JobError::Study(e)) = super::summary::run(&s) {
+        return Err(e);
+    }
     let (variables, constraints) = s
         .optimisation
         .as_ref()

@@ -253,8 +253,23 @@ impl Locator<'_> {
             ("expected i64", "expected a whole number"),
             ("expected a sequence", "expected an array"),
             ("expected a string", "expected a quoted string"),
+            ("expected a borrowed string", "expected a quoted string"),
+            (
+                "wanted string or table",
+                "expected a quoted string (one of the words listed in docs/reference.md)",
+            ),
+            ("invalid type: sequence", "invalid type: an array"),
+            ("invalid type: map", "invalid type: a table or a date"),
+            (
+                "data did not match any variant of untagged enum Operand",
+                "expected quantity names (quoted strings) or numbers",
+            ),
         ] {
             message = message.replace(rust, words);
+        }
+        // serde names the Rust type a table is read into (`expected struct ScatterSpec`).
+        if let Some(at) = message.find("expected struct ") {
+            message.replace_range(at.., "expected a table");
         }
         if message.is_empty() {
             // The parser explains nothing when the text ends after `key =`.
@@ -293,6 +308,29 @@ impl Locator<'_> {
             column,
             message,
         }
+    }
+
+    /// The span of the `[table]` (or first `[[table]]`) header of the table `key` starts with
+    /// (`pareto.first` → `[pareto]`), or 0..0 when the file has none: where a key missing
+    /// from that table is reported.
+    pub fn table_header(&self, key: &str) -> Range<usize> {
+        let table = key.split(['.', '[']).next().unwrap_or(key);
+        let mut at = 0;
+        for line in self.src.split_inclusive('\n') {
+            let bare: String = line
+                .split('#')
+                .next()
+                .unwrap_or("")
+                .chars()
+                .filter(|c| !c.is_whitespace())
+                .collect();
+            let name = bare.trim_start_matches('[').trim_end_matches(']');
+            if bare.starts_with('[') && name == table {
+                return at..at + line.trim_end().len();
+            }
+            at += line.len();
+        }
+        0..0
     }
 
     /// The `[table]` or `[[array]]` header of the line holding byte offset `at`, if it is one.

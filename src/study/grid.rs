@@ -148,6 +148,13 @@ pub fn check_band(start_hz: f64, stop_hz: f64) -> Result<(), String> {
     if start_hz < 0.0 {
         return Err(format!("start must be ≥ 0 Hz, found {start_hz}"));
     }
+    // A log grid from 1e-300 Hz spans 300 decades: 15 s and 1.6 GB to draw its axis.
+    let lowest = super::magnitude::MAGNITUDE_RANGE.0;
+    if start_hz > 0.0 && start_hz < lowest {
+        return Err(format!(
+            "out of range: expected a start of 0 or from {lowest:e} Hz, found {start_hz:e} Hz"
+        ));
+    }
     if stop_hz < start_hz {
         return Err(format!(
             "inverted band: start {start_hz} Hz is above stop {stop_hz} Hz"

@@ -74,6 +74,7 @@ mod duplicates;
 mod error;
 pub mod grid;
 mod magnitude;
+pub mod names;
 pub mod optimisation;
 pub mod powertrain;
 mod restraint;
@@ -81,6 +82,7 @@ mod schema;
 mod schema_shake;
 mod shake_sections;
 mod simulation;
+mod source;
 mod validate;
 mod validate_bodies;
 mod validate_estimates;
@@ -103,6 +105,7 @@ pub use magnitude::MAGNITUDE_RANGE;
 pub use shake_sections::{
     Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };
+pub use source::{read_study_text, MAX_STUDY_BYTES};
 
 use crate::analysis::transient::{simulate, time_domain_case, TransientError, TransientRecord};
 use crate::model::nonlinear::Simulation;
@@ -176,10 +179,7 @@ pub struct Study {
 impl Study {
     /// Read, parse and validate a study file, and check its model is restrained.
     pub fn load(path: &Path) -> Result<Study, StudyError> {
-        let src = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let src = crate::study::read_study_text(path)?;
         Study::from_str(path, &src)
     }
 

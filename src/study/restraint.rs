@@ -11,7 +11,7 @@ use crate::model::{check_restrained, DofKind, Model, Network};
 
 /// Below this ratio of a DOF's own frequency √(k_ii/m_ii) to the fastest DOF's, the spread of
 /// masses or inertias, not a missing spring, is why the mode reads as 0 Hz.
-const SPREAD_RATIO: f64 = 1e-4;
+pub(super) const SPREAD_RATIO: f64 = 1e-4;
 
 impl Validator<'_> {
     /// A located error when some DOF of `network` is free, naming the body (and, when springs

@@ -105,7 +105,7 @@ pub struct MobilityReductionSpec {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ReductionRowSpec {
-    pub mode: String,
+    pub mode: Spanned<String>,
     /// A fixed band [lo, hi] Hz …
     pub band_hz: Option<Spanned<super::band::BandHz>>,
     /// … or the band ±`relative_band` around the undamped mode with the largest share of

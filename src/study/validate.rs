@@ -40,6 +40,7 @@ impl Validator<'_> {
         let outputs = self.outputs(&network)?;
         self.road_relative_outputs(&network, &load_cases, &outputs)?;
         let grid = self.grid()?;
+        self.load_amplitudes(&load_cases, &grid.frequencies())?;
         let summary_case = self.summary_case(&cases)?;
         let decoupled = self.decoupled(&network)?;
         let bounce_pitch = self.bounce_pitch(&network)?;
@@ -50,7 +51,7 @@ impl Validator<'_> {
             .iter()
             .enumerate()
             .map(|(i, s)| {
-                self.finite(&s.value, &format!("seeds[{i}].value"))?;
+                self.seed_value(&s.value, &format!("seeds[{i}].value"))?;
                 Ok(Seed {
                     quantity: s.quantity.get_ref().clone(),
                     value: *s.value.get_ref(),
@@ -206,8 +207,17 @@ impl Validator<'_> {
     /// `start_hz`, `stop_hz`, `points` and `spacing`.
     fn ranged_grid(&self, f: &schema::FrequencySpec) -> Result<FrequencyGrid> {
         let (Some(start), Some(stop), Some(points)) = (&f.start_hz, &f.stop_hz, &f.points) else {
+            let present = [
+                f.start_hz.as_ref().map(span),
+                f.stop_hz.as_ref().map(span),
+                f.points.as_ref().map(span),
+            ];
             return self.err(
-                0..0,
+                present
+                    .into_iter()
+                    .flatten()
+                    .next()
+                    .unwrap_or_else(|| self.loc.table_header("frequency")),
                 "frequency",
                 "expected `grid = \"thesis\"`, `values_hz = [...]`, or all of start_hz, stop_hz, points",
             );

@@ -107,6 +107,9 @@ impl Validator<'_> {
                 "expected a non-zero amplitude, found 0",
             );
         }
+        if let Some(m) = super::magnitude::out_of_range(force, true) {
+            return self.err(span(force_spec), &format!("{key}.force"), m);
+        }
         let exponent = match &spec.exponent {
             Some(e) => self.finite(e, &format!("{key}.exponent"))?,
             None => 0.0,
@@ -195,6 +198,43 @@ impl Validator<'_> {
         }
     }
 
+    /// Each frequency-dependent load case's amplitude `force · (f / reference_hz)^exponent`
+    /// within the magnitude range at the ends of `grid` and of its own engine-order band: an
+    /// exponent of 500 underflowed to 5e-320 and the job then refused to draw the result,
+    /// though `check` had passed the study.
+    pub(super) fn load_amplitudes(&self, cases: &[LoadCase], grid: &[f64]) -> Result<()> {
+        for (case, spec) in cases.iter().skip(1).zip(&self.file.load_cases) {
+            if case.exponent == 0.0 {
+                continue;
+            }
+            let ends = [grid.first(), grid.last()].into_iter().flatten().copied();
+            let band = case.band_hz.map(|(lo, hi)| [lo, hi]).into_iter().flatten();
+            // A positive exponent gives an exact zero at 0 Hz, which is no overflow.
+            for f in ends.chain(band).filter(|&f| f > 0.0 || case.exponent < 0.0) {
+                let a = case.force * (f / case.reference_hz).powf(case.exponent);
+                let bad = !a.is_finite() || super::magnitude::out_of_range(a, true).is_some();
+                if bad {
+                    let at = spec.exponent.as_ref().map_or(span(&spec.name), span);
+                    return self.err(
+                        at,
+                        &format!("load_cases.{}.exponent", case.name),
+                        format!(
+                            "the amplitude force · (f / reference_hz)^exponent = {} · ({f} / {})^{} \
+                             is {a:e} at {f} Hz, a frequency the study computes: expected a \
+                             magnitude from {:e} up to {:e}",
+                            case.force,
+                            case.reference_hz,
+                            case.exponent,
+                            super::magnitude::MAGNITUDE_RANGE.0,
+                            super::magnitude::MAGNITUDE_RANGE.1
+                        ),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// `order` and `rpm = [idle, max]` → the band order · rpm / 60 Hz.
     fn order_band(&self, spec: &LoadCaseSpec, key: &str) -> Result<Option<(f64, f64)>> {
         match (&spec.order, &spec.rpm) {
@@ -215,7 +255,23 @@ impl Validator<'_> {
                         ),
                     );
                 }
-                Ok(Some((order * rpm[0] / 60.0, order * rpm[1] / 60.0)))
+                for (v, what) in rpm.iter().zip(["idle", "maximum"]) {
+                    if let Some(m) = super::magnitude::out_of_range(*v, true) {
+                        return self.err(span(r), &format!("{key}.rpm"), format!("{what}: {m}"));
+                    }
+                }
+                let band = (order * rpm[0] / 60.0, order * rpm[1] / 60.0);
+                super::grid::check_band(band.0, band.1).or_else(|m| {
+                    self.err(
+                        span(o),
+                        &format!("{key}.order"),
+                        format!(
+                            "the band order · rpm / 60 = {} to {} Hz: {m}",
+                            band.0, band.1
+                        ),
+                    )
+                })?;
+                Ok(Some(band))
             }
             (Some(o), None) => self.err(
                 span(o),

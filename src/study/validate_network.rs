@@ -178,6 +178,9 @@ impl Validator<'_> {
                         format!("expected a positive finite frequency, found {f}"),
                     );
                 }
+                if let Some(m) = super::magnitude::out_of_range(f, true) {
+                    return self.err(at, &format!("{key}.below_hz"), m);
+                }
                 let r = self.non_negative(
                     r,
                     at.clone(),
@@ -212,7 +215,11 @@ impl Validator<'_> {
                     ),
                 );
             }
-            other => other,
+            Some(kb) => match super::magnitude::out_of_range(kb, true) {
+                Some(m) => return self.err(at, &format!("{key}.series_stiffness"), m),
+                None => Some(kb),
+            },
+            None => None,
         };
         Ok(RateSchedule {
             rate,

@@ -70,7 +70,9 @@ impl Validator<'_> {
             }
             (0.0, 0.0)
         } else {
-            (self.road_speed(spec, key)?, self.wheelbase(spec, key)?)
+            let wheelbase = self.wheelbase(spec, key)?;
+            self.wheelbase_fits_tyres(net, &tyres, wheelbase, spec, key)?;
+            (self.road_speed(spec, key)?, wheelbase)
         };
         let inputs = tyres
             .iter()
@@ -182,6 +184,50 @@ impl Validator<'_> {
             );
         }
         Ok(kmh / 3.6 / metres)
+    }
+
+    /// Where both tyres stand on one rigid body, `wheelbase` is the distance between their
+    /// stations (within 1 %, the rounding of a printed wheelbase): the rear tyre's delay is
+    /// wheelbase / speed, and 3.7 m between tyres 2.5 m apart is a typing error.
+    fn wheelbase_fits_tyres(
+        &self,
+        net: &Network,
+        tyres: &[usize],
+        wheelbase: f64,
+        spec: &LoadCaseSpec,
+        key: &str,
+    ) -> Result<()> {
+        let station = |c: usize| {
+            let conn = &net.connectors[c];
+            [conn.a, conn.b].into_iter().find_map(|end| match end {
+                crate::model::Attachment::Body { body, x }
+                    if matches!(net.bodies[body].kind, crate::model::BodyKind::Rigid { .. }) =>
+                {
+                    Some((body, x))
+                }
+                _ => None,
+            })
+        };
+        let (Some((b0, x0)), Some((b1, x1))) = (station(tyres[0]), station(tyres[1])) else {
+            return Ok(());
+        };
+        let apart = (x0 - x1).abs();
+        if b0 != b1 || (apart - wheelbase).abs() <= 0.01 * apart {
+            return Ok(());
+        }
+        let at = spec.wheelbase.as_ref().map_or(span(&spec.name), span);
+        self.err(
+            at,
+            &format!("{key}.wheelbase"),
+            format!(
+                "the tyres `{}` and `{}` stand {apart} {} apart on `{}`: expected a wheelbase \
+                 of that distance (within 1 %), found {wheelbase}",
+                net.connectors[tyres[0]].name,
+                net.connectors[tyres[1]].name,
+                self.file.study.units.length(),
+                net.bodies[b0].name
+            ),
+        )
     }
 
     /// Distance from the first tyre to the second, the study's length unit.

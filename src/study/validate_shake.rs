@@ -121,11 +121,17 @@ impl Validator<'_> {
                 })
                 .collect::<Result<Vec<_>>>()?;
             self.dof_ref(&model, &s.dof, &format!("{key}.dof"))?;
+            let tkey = format!("{key}.target_hz");
+            let target_hz = self.positive(&s.target_hz, &tkey, "frequency")?;
+            // A target no ratio reaches is the input's fault: said here, at its key, rather
+            // than as a job that could not reach its goal (exit 3) with nothing written.
+            crate::analysis::shake::fit_dynamic_ratio(net, &connectors, s.dof.get_ref(), target_hz)
+                .or_else(|e| self.err(span(&s.target_hz), &tkey, e.to_string()))?;
             out.stiffness_fits.push(StiffnessFit {
                 name,
                 connectors,
                 dof: s.dof.get_ref().clone(),
-                target_hz: self.positive(&s.target_hz, &format!("{key}.target_hz"), "frequency")?,
+                target_hz,
                 source: s.source.clone(),
             });
         }
@@ -235,17 +241,17 @@ impl Validator<'_> {
                 }
                 _ => {
                     return self.err(
-                        0..0,
+                        span(&r.mode),
                         &rkey,
                         format!(
                             "row `{}`: give `band_hz = [lo, hi]` or `dof`, exactly one",
-                            r.mode
+                            r.mode.get_ref()
                         ),
                     )
                 }
             };
             rows.push(ReductionRow {
-                mode: r.mode.clone(),
+                mode: r.mode.get_ref().clone(),
                 band,
                 theoretical: r.theoretical.clone(),
                 experimental: r.experimental.clone(),

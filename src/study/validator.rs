@@ -14,14 +14,11 @@ use toml::Spanned;
 
 use super::error::{Locator, StudyError};
 use super::magnitude::out_of_range;
+use super::names::MAX_NAME_CHARS;
 use super::schema::StudyFile;
 use crate::model::Network;
 
 pub(super) type Result<T> = std::result::Result<T, StudyError>;
-
-/// Longest name of a body, connector, case or output (characters): names become file names
-/// (`frf_<output>.svg`) and CSV cells, and 64 is ample for a descriptive one.
-pub const MAX_NAME_CHARS: usize = 64;
 
 /// The parsed file and where it came from, for located errors.
 pub(super) struct Validator<'a> {
@@ -74,30 +71,26 @@ impl Validator<'_> {
         Ok(x)
     }
 
+    /// A thesis figure to compare against: the reproduction table divides by it, so it is
+    /// non-zero and within the magnitude range, of either sign.
+    pub(super) fn seed_value(&self, v: &Spanned<f64>, key: &str) -> Result<f64> {
+        let x = self.finite(v, key)?;
+        if let Some(m) = out_of_range(x, true) {
+            return self.err(
+                span(v),
+                key,
+                format!("a printed value is divided by in the relative difference: {m}"),
+            );
+        }
+        Ok(x)
+    }
+
+    /// A name by the one name rule ([`super::names`]), or a located error.
     pub(super) fn identifier(&self, name: &Spanned<String>, key: &str) -> Result<String> {
-        let s = name.get_ref();
-        let ok = !s.is_empty()
-            && s.chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if !ok {
-            return self.err(
-                span(name),
-                key,
-                format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
-            );
+        match super::names::check_name(name.get_ref()) {
+            Ok(()) => Ok(name.get_ref().clone()),
+            Err(m) => self.err(span(name), key, m),
         }
-        if s.len() > MAX_NAME_CHARS {
-            return self.err(
-                span(name),
-                key,
-                format!(
-                    "expected a name of at most {MAX_NAME_CHARS} characters (the documented \
-                     limit), found {}",
-                    s.len()
-                ),
-            );
-        }
-        Ok(s.clone())
     }
 
     /// `[study] as_built_label`: a short one-line label (≤ 64 characters), default "as built".

@@ -101,10 +101,7 @@ pub struct Plan {
 
 /// Read and validate a plan; curve paths are relative to the plan's folder.
 pub fn load(path: &Path) -> Result<Plan, JobError> {
-    let src = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let src = crate::study::read_study_text(path)?;
     let loc = Locator { path, src: &src };
     let file: PlanFile = toml::from_str(&src).map_err(|e| loc.syntax(&e))?;
     let base = path.parent().unwrap_or(Path::new("."));
@@ -162,12 +159,20 @@ impl DamperCheck<'_> {
         format!("dampers[{}].{k}", self.index)
     }
 
-    /// A finite number, > 0 when `positive`, else ≥ 0.
+    /// A finite number, > 0 when `positive`, else ≥ 0, within the study's magnitude range
+    /// (a `velocity_limit` of 1e-300 is divided by).
     fn number(&self, v: &Spanned<f64>, k: &str, positive: bool) -> Result<f64, StudyError> {
         let x = *v.get_ref();
         let ok = x.is_finite() && if positive { x > 0.0 } else { x >= 0.0 };
         if ok {
-            Ok(x)
+            match crate::study::MAGNITUDE_RANGE {
+                (lo, hi) if (x != 0.0 && x < lo) || x > hi => Err(self.loc.invalid(
+                    v.span(),
+                    &self.key(k),
+                    format!("out of range: expected 0 or a magnitude from {lo:e} up to {hi:e}, found {x:e}"),
+                )),
+                _ => Ok(x),
+            }
         } else {
             let want = if positive { "> 0" } else { "≥ 0" };
             Err(self.loc.invalid(
@@ -193,7 +198,9 @@ impl DamperCheck<'_> {
         Ok(match (&d.curve, &d.rate) {
             (Some(c), None) => {
                 let file = base.join(c.get_ref());
-                Hydraulic::Curve(super::read_curve(&file)?)
+                let curve = super::read_curve(&file)
+                    .map_err(|e| self.loc.data_file(c.span(), &self.key("curve"), e))?;
+                Hydraulic::Curve(curve)
             }
             (None, Some(r)) => Hydraulic::Rate(self.number(r, "rate", false)?),
             _ => {

@@ -9,6 +9,10 @@ use super::schema::{DenHartogSpec, DerivedSpec, Operand};
 use super::{span, Context, Result};
 use crate::analysis::den_hartog::DenHartog;
 
+/// Most operands of a derived quantity: a product of 16 magnitudes up to 1e15 stays below
+/// 1e240, far from overflow; 100 000 operands of 2 overflowed to `inf`.
+pub const MAX_OPERANDS: usize = 16;
+
 /// How a derived quantity combines its operands.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DerivedOp {
@@ -66,6 +70,7 @@ impl Context<'_> {
             .iter()
             .map(|d| {
                 let key = format!("derived.{}", d.name.get_ref());
+                self.name(&d.name, &format!("{key}.name"))?;
                 if !seen.insert(d.name.get_ref().clone()) {
                     return self.err(span(&d.name), &key, "defined twice");
                 }
@@ -91,6 +96,24 @@ impl Context<'_> {
                         &format!("{key}.of"),
                         "ratio takes exactly two operands; the others at least one",
                     );
+                }
+                if n > MAX_OPERANDS {
+                    return self.err(
+                        span(&d.of),
+                        &format!("{key}.of"),
+                        format!("expected at most {MAX_OPERANDS} operands, found {n}"),
+                    );
+                }
+                for x in d.of.get_ref().iter().filter_map(|o| match o {
+                    Operand::Number(x) => Some(*x),
+                    Operand::Name(_) => None,
+                }) {
+                    let bad = (!x.is_finite())
+                        .then(|| format!("expected a finite number, found {x}"))
+                        .or_else(|| crate::study::magnitude::out_of_range(x, true));
+                    if let Some(m) = bad {
+                        return self.err(span(&d.of), &format!("{key}.of"), m);
+                    }
                 }
                 Ok(Derived {
                     name: d.name.get_ref().clone(),

@@ -9,6 +9,23 @@ use toml::Spanned;
 
 impl Context<'_> {
     pub(super) fn measure(&self, m: &MeasureSpec, key: &str) -> Result<Measure> {
+        // Where a missing key is reported: the measure's first key, which for an inline
+        // table (`pareto.first`, `carpet.of`) is on its line, not at the file's 1:1.
+        let here = [
+            m.output.as_ref().map(span),
+            m.measure.as_ref().map(span),
+            m.band_hz.as_ref().map(span),
+            m.normalise.as_ref().map(span),
+            m.weighting.as_ref().map(span),
+            m.road.as_ref().map(|r| span(&r.class)),
+            m.case.as_ref().map(span),
+            m.load_case.as_ref().map(span),
+            m.name.as_ref().map(span),
+        ]
+        .into_iter()
+        .flatten()
+        .min_by_key(|r| r.start)
+        .unwrap_or_else(|| self.loc.table_header(key));
         if key != "objective" {
             if let Some(c) = &m.case {
                 return self.err(
@@ -33,13 +50,13 @@ impl Context<'_> {
                 Some(i) => i,
                 None => {
                     return self.err(
-                        0..0,
+                        here.clone(),
                         &format!("{key}.output"),
                         "no output given and the study has no `body_z` output to default to",
                     )
                 }
             },
-            None => return self.err(0..0, key, "missing field `output`"),
+            None => return self.err(here, key, "missing field `output`"),
         };
         let kind = m
             .measure
@@ -65,7 +82,7 @@ impl Context<'_> {
         let road = match (&m.road, kind) {
             (Some(r), MeasureKind::WeightedRms) => Some(self.road(r, &format!("{key}.road"))?),
             (None, MeasureKind::WeightedRms) => {
-                return self.err(0..0, key, "measure = \"weighted_rms\" needs a `road = { class, speed_kmh, tyres, wheelbase }`")
+                return self.err(here, key, "measure = \"weighted_rms\" needs a `road = { class, speed_kmh, tyres, wheelbase }`")
             }
             (Some(r), _) => return self.err(span(&r.class), &format!("{key}.road"), "a road is only used by measure = \"weighted_rms\""),
             (None, _) => None,
@@ -74,7 +91,7 @@ impl Context<'_> {
             && self.outputs[output].quantity != crate::model::Quantity::Acceleration
         {
             return self.err(
-                0..0,
+                here.clone(),
                 &format!("{key}.output"),
                 format!(
                     "`{}` is not an acceleration: ISO 2631-1 weights accelerations",
@@ -92,10 +109,28 @@ impl Context<'_> {
             // thesis's 10–20 Hz shake band (issue 12, class 2).
             None if kind == MeasureKind::WeightedRms => (0.5, 80.0),
             None if objective => (10.0, 20.0),
-            None => return self.err(0..0, key, "missing field `band_hz`"),
+            None => return self.err(here, key, "missing field `band_hz`"),
         };
         let normalise_static = match m.normalise.as_ref().map(|s| s.get_ref().as_str()) {
             None | Some("none") => false,
+            // At 0 Hz a velocity or an acceleration is zero: nothing to divide by.
+            Some("static")
+                if matches!(
+                    self.outputs[output].quantity,
+                    crate::model::Quantity::Velocity | crate::model::Quantity::Acceleration
+                ) =>
+            {
+                return self.err(
+                    m.normalise.as_ref().map(span).unwrap_or(0..0),
+                    &format!("{key}.normalise"),
+                    format!(
+                        "normalise = \"static\" divides by the response at 0 Hz, which is zero \
+                         for a velocity or acceleration output such as `{}`: expected a \
+                         displacement or force output, or normalise = \"none\"",
+                        self.outputs[output].name
+                    ),
+                );
+            }
             Some("static") => true,
             Some(other) => {
                 return self.err(

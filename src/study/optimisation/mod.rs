@@ -56,6 +56,14 @@ impl Context<'_> {
         Err(self.loc.invalid(at, key, msg))
     }
 
+    /// A user's name by the one name rule ([`crate::study::names`]), or a located error.
+    pub(super) fn name(&self, name: &Spanned<String>, key: &str) -> Result<String> {
+        match crate::study::names::check_name(name.get_ref()) {
+            Ok(()) => Ok(name.get_ref().clone()),
+            Err(m) => self.err(span(name), key, m),
+        }
+    }
+
     pub(super) fn connector(&self, name: &Spanned<String>, key: &str) -> Result<usize> {
         self.loc.connector(self.network, name, key)
     }

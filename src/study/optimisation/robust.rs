@@ -482,6 +482,7 @@ impl Context<'_> {
         let mut parameters = Vec::new();
         for (i, p) in r.parameters.iter().enumerate() {
             let key = format!("robust.parameters[{i}]");
+            self.name(&p.name, &format!("{key}.name"))?;
             if !names.insert(p.name.get_ref().clone()) {
                 return self.err(
                     span(&p.name),

@@ -9,7 +9,8 @@ use toml::Spanned;
 use super::schema::{ConstraintSpec, RawOptimisation, ScaleSpec, TargetSpec, VariableSpec};
 use super::{span, Context, Result};
 use crate::optimise::problem::{
-    Algorithm, Constraint, ConstraintKind, LimitBasis, Method, Objective, Problem, Target, Variable,
+    Algorithm, Constraint, ConstraintKind, LimitBasis, Method, Objective, ParameterPath, Problem,
+    Target, Variable,
 };
 use crate::optimise::problem::{DEFAULT_STARTS, MAX_STARTS};
 
@@ -199,6 +200,40 @@ impl Context<'_> {
         })
     }
 
+    /// The last of `vars` drives no quantity an earlier one drives: two variables on one
+    /// rate (a `stiffness_scale` and a `path` on one spring, a `damping` and an
+    /// `added_damping` on one damper) are one direction of the search, twice.
+    fn one_driver(&self, vars: &[Variable], spec: &VariableSpec, i: usize) -> Result<()> {
+        let Some((last, earlier)) = vars.split_last() else {
+            return Ok(());
+        };
+        let mine = driven(&last.target);
+        for other in earlier {
+            if let Some(q) = driven(&other.target).into_iter().find(|q| mine.contains(q)) {
+                let what = match q {
+                    Driven::Stiffness(c) => format!("the stiffness of `{}`", self.cname(c)),
+                    Driven::Damping(c) => format!("the damping of `{}`", self.cname(c)),
+                    Driven::Bushes(c) => format!("the end bushes of `{}`", self.cname(c)),
+                    Driven::Other(_) => "the same model parameter".to_string(),
+                };
+                return self.err(
+                    span(&spec.target),
+                    &format!("variables[{i}].target"),
+                    format!(
+                        "`{}` drives {what}, which variable `{}` already drives: expected one \
+                         variable per quantity",
+                        last.name, other.name
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    fn cname(&self, c: usize) -> &str {
+        &self.network.connectors[c].name
+    }
+
     pub(super) fn variable_ref(
         &self,
         vars: &[Variable],
@@ -239,14 +274,7 @@ impl Context<'_> {
                     None => Algorithm::Sqp,
                 };
                 let tolerance = match &m.tolerance {
-                    Some(t) if t.get_ref().is_finite() && *t.get_ref() > 0.0 => *t.get_ref(),
-                    Some(t) => {
-                        return self.err(
-                            span(t),
-                            "method.tolerance",
-                            "expected a positive tolerance",
-                        )
-                    }
+                    Some(t) => self.loc.positive(t, "method.tolerance", "tolerance")?,
                     None => 1e-4,
                 };
                 let max_iterations = match &m.max_iterations {
@@ -318,6 +346,7 @@ impl Context<'_> {
         let mut seen = HashSet::new();
         let mut variables = Vec::new();
         for (i, v) in raw.variables.iter().enumerate() {
+            self.name(&v.name, &format!("variables[{i}].name"))?;
             if !seen.insert(v.name.get_ref().clone()) {
                 return self.err(
                     span(&v.name),
@@ -326,11 +355,13 @@ impl Context<'_> {
                 );
             }
             variables.push(self.variable(v)?);
+            self.one_driver(&variables, &raw.variables[i], i)?;
         }
         let objective = self.objective(raw)?;
         let mut seen = HashSet::new();
         let mut constraints = Vec::new();
-        for c in raw.constraints {
+        for (i, c) in raw.constraints.iter().enumerate() {
+            self.name(&c.name, &format!("constraints[{i}].name"))?;
             if !seen.insert(c.name.get_ref().clone()) {
                 return self.err(
                     span(&c.name),
@@ -450,4 +481,29 @@ pub(in crate::study) fn resolve_limits(
     }
     study.optimisation = Some(problem);
     Ok(())
+}
+
+/// A quantity a design variable changes.
+#[derive(Clone, Debug, PartialEq)]
+enum Driven {
+    Stiffness(usize),
+    Damping(usize),
+    Bushes(usize),
+    Other(ParameterPath),
+}
+
+/// The quantities `t` changes.
+fn driven(t: &Target) -> Vec<Driven> {
+    match t {
+        Target::StiffnessScale(cs) => cs.iter().map(|&c| Driven::Stiffness(c)).collect(),
+        Target::Damping(cs) | Target::AddedDamping(cs) => {
+            cs.iter().map(|&c| Driven::Damping(c)).collect()
+        }
+        Target::DampingFactor { connectors, .. } => {
+            connectors.iter().map(|&c| Driven::Damping(c)).collect()
+        }
+        Target::SeriesStiffness(cs) => cs.iter().map(|&c| Driven::Bushes(c)).collect(),
+        Target::Path(ParameterPath::Stiffness(c)) => vec![Driven::Stiffness(*c)],
+        Target::Path(p) => vec![Driven::Other(*p)],
+    }
 }

@@ -11,7 +11,8 @@ use crate::model::Probe;
 use crate::optimise::problem::{Constraint, ConstraintKind, LimitBasis, MeasureKind};
 
 impl Context<'_> {
-    /// A finite number field of constraint `c`.
+    /// A positive number field of constraint `c`, within the study's magnitude range (a
+    /// damping factor `min = -0.0` or an `idle_hz` of 1e-300 is divided by).
     pub(super) fn need(
         &self,
         c: &ConstraintSpec,
@@ -20,12 +21,9 @@ impl Context<'_> {
         field: &str,
     ) -> Result<f64> {
         match v {
-            Some(x) if x.get_ref().is_finite() => Ok(*x.get_ref()),
-            Some(x) => self.err(
-                span(x),
-                &format!("{key}.{field}"),
-                "expected a finite number",
-            ),
+            Some(x) => self
+                .loc
+                .positive(x, &format!("{key}.{field}"), &format!("`{field}`")),
             None => self.err(span(&c.kind), key, format!("missing field `{field}`")),
         }
     }
@@ -86,6 +84,13 @@ impl Context<'_> {
         let fkey = format!("{key}.{field}");
         if !x.is_finite() {
             return self.err(at, &fkey, format!("expected a finite number, found {x}"));
+        }
+        // A limit is divided by (the normalised constraint value / limit − 1): 1e-300 passes
+        // "> 0" and overflows.
+        if field != "limit_relative_to_as_built_db" && x > 0.0 {
+            if let Some(m) = crate::study::magnitude::out_of_range(x, true) {
+                return self.err(at, &fkey, m);
+            }
         }
         match field {
             "limit" if x > 0.0 => Ok((x, LimitBasis::Absolute)),
@@ -281,9 +286,6 @@ impl Context<'_> {
                     .map(|_| self.need(c, &key, &c.ratio, "ratio"))
                     .transpose()?
                     .unwrap_or(0.7);
-                if idle_hz <= 0.0 || ratio <= 0.0 {
-                    return self.err(span(&c.kind), &key, "idle_hz and ratio must be > 0");
-                }
                 Ok(vec![Constraint {
                     name,
                     kind: ConstraintKind::Isolation {

@@ -20,8 +20,6 @@ pub const MAX_CARPETS: usize = 8;
 pub const DEFAULT_FRONT_POINTS: usize = 25;
 /// Fewest and most front points.
 pub const FRONT_POINT_LIMITS: (i64, i64) = (3, 200);
-/// Longest measure name (it is a CSV column).
-const MAX_NAME: usize = 64;
 
 impl Context<'_> {
     fn carpet(&self, c: &CarpetSpec, i: usize, variables: &[Variable]) -> Result<Carpet> {
@@ -108,17 +106,8 @@ impl Context<'_> {
                 "missing field `name` (the measure's axis and column name, e.g. \"shake\")",
             );
         };
-        let n = name.get_ref().trim();
-        if n.is_empty() || n.chars().count() > MAX_NAME || n.contains([',', '"', '\n']) {
-            return self.err(
-                span(name),
-                &format!("{key}.name"),
-                format!(
-                    "expected a name of 1 to {MAX_NAME} characters without commas or quotes, found `{}`",
-                    name.get_ref()
-                ),
-            );
-        }
+        let n = self.name(name, &format!("{key}.name"))?;
+        let n = n.as_str();
         if taken.contains(&n) {
             return self.err(
                 span(name),

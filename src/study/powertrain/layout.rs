@@ -90,6 +90,23 @@ impl Context<'_> {
             .enumerate()
             .map(|(i, v)| self.variable(i, v, &mut seen))
             .collect::<Result<Vec<_>>>()?;
+        // Two variables on one mount's rate or coordinate are one direction of the search.
+        for (j, v) in variables.iter().enumerate() {
+            let shared = variables[..j].iter().find(|u| {
+                u.knob == v.knob && u.mounts.iter().any(|m| v.mounts.iter().any(|n| n.0 == m.0))
+            });
+            if let Some(u) = shared {
+                return self.err(
+                    l.variables[j].mounts.span(),
+                    &format!("layout.variables[{j}].mounts"),
+                    format!(
+                        "`{}` sets the same quantity of a mount as variable `{}`: expected one \
+                         variable per quantity",
+                        v.name, u.name
+                    ),
+                );
+            }
+        }
         let frame = match l.frame {
             FrameSpec::Cg => Matrix3::identity(),
             FrameSpec::Tra => torque_roll_axis(self.system, &self.crankshaft)
@@ -97,17 +114,10 @@ impl Context<'_> {
                 .unwrap_or_else(Matrix3::identity),
         };
         let sag = match &l.max_sag {
-            Some(s) => {
-                let x = *s.get_ref();
-                if !x.is_finite() || x <= 0.0 {
-                    return self.err(
-                        s.span(),
-                        "layout.max_sag",
-                        format!("expected a positive finite length, found {x}"),
-                    );
-                }
-                Some((self.weight, x))
-            }
+            Some(s) => Some((
+                self.weight,
+                self.loc.positive(s, "layout.max_sag", "length")?,
+            )),
             None => None,
         };
         let bands = self
@@ -235,6 +245,9 @@ impl Context<'_> {
         seen: &mut HashSet<String>,
     ) -> Result<LayoutVariable> {
         let key = |k: &str| format!("layout.variables[{i}].{k}");
+        if let Err(m) = crate::study::names::check_name(v.name.get_ref()) {
+            return self.err(v.name.span(), &key("name"), m);
+        }
         if !seen.insert(v.name.get_ref().clone()) {
             return self.err(
                 v.name.span(),
@@ -312,6 +325,13 @@ impl Context<'_> {
                     "expected [low, high] with low < high (and low > 0 for a rate), found {b:?}"
                 ),
             );
+        }
+        let rate = matches!(knob, Knob::Rate(_));
+        if let Some(m) = b
+            .iter()
+            .find_map(|&x| crate::study::magnitude::out_of_range(x, rate))
+        {
+            return self.err(v.bounds.span(), &key("bounds"), m);
         }
         let var = LayoutVariable {
             name: v.name.get_ref().clone(),

@@ -132,10 +132,7 @@ pub struct PowertrainStudy {
 impl PowertrainStudy {
     /// Read and validate a powertrain study file.
     pub fn load(path: &Path) -> Result<PowertrainStudy, StudyError> {
-        let src = std::fs::read_to_string(path).map_err(|source| StudyError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let src = crate::study::read_study_text(path)?;
         PowertrainStudy::from_str(path, &src)
     }
 

@@ -104,6 +104,8 @@ impl Check<'_> {
                 format!("expected 0 ≤ low < high, found {v:?}"),
             );
         }
+        crate::study::grid::check_band(v[0], v[1])
+            .or_else(|m| self.err(b.band_hz.span(), &key, m))?;
         let min_ked = match &b.min_ked {
             Some(k) => {
                 let x = *k.get_ref();

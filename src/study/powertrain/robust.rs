@@ -100,6 +100,9 @@ pub(super) fn robust(
     let (mut parameters, mut mounts) = (Vec::new(), Vec::new());
     for (i, p) in r.parameters.iter().enumerate() {
         let key = |k: &str| format!("robust.parameters[{i}].{k}");
+        if let Err(m) = crate::study::names::check_name(p.name.get_ref()) {
+            return Err(loc.invalid(p.name.span(), &key("name"), m));
+        }
         if !names.insert(p.name.get_ref().clone()) {
             return Err(loc.invalid(
                 p.name.span(),

@@ -78,15 +78,8 @@ impl Check<'_> {
         seen: &mut HashSet<String>,
     ) -> Result<String> {
         let s = name.get_ref();
-        let ok = !s.is_empty()
-            && s.chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-        if !ok {
-            return self.err(
-                name.span(),
-                key,
-                format!("expected a name of letters, digits, `_` or `-`, found `{s}`"),
-            );
+        if let Err(m) = crate::study::names::check_name(s) {
+            return self.err(name.span(), key, m);
         }
         if !seen.insert(s.clone()) {
             return self.err(name.span(), key, format!("`{s}` is defined twice"));
@@ -227,6 +220,11 @@ impl Check<'_> {
                 key,
                 format!("expected finite moments and products, found {all:?}"),
             );
+        }
+        for (x, moment) in all.iter().zip([true, true, true, false, false, false]) {
+            if let Some(m) = crate::study::magnitude::out_of_range(*x, moment) {
+                return self.err(spec.span(), key, m);
+            }
         }
         let i = Inertia {
             xx,
@@ -390,6 +388,7 @@ impl Check<'_> {
     /// share a position.
     fn restrained(&self, system: &SpatialSystem, file: &PowertrainFile) -> Result<()> {
         let model = system.assemble();
+        self.spread(&model, file)?;
         let Err(free) = check_restrained(system, &model) else {
             return Ok(());
         };
@@ -418,6 +417,47 @@ impl Check<'_> {
             last,
             "mounts",
             format!("the mounts leave a rigid-body mode unrestrained: {free}{why}"),
+        )
+    }
+
+    /// The pitch-plane models' DOF-spread limit ([`crate::study::restraint`]) on the six
+    /// DOFs: a DOF whose own frequency √(k_ii/m_ii) is below 1e-4 of the fastest one's (an
+    /// inertia of 1e-12 beside a mass of 1) reads as free, or as a mode at megahertz.
+    fn spread(
+        &self,
+        model: &crate::model::spatial::SpatialModel,
+        file: &PowertrainFile,
+    ) -> Result<()> {
+        let ratio = crate::study::restraint::SPREAD_RATIO;
+        let n = model.mass.nrows();
+        let own = |j: usize| (model.stiffness[(j, j)].max(0.0) / model.mass[(j, j)]).sqrt();
+        let fastest = (0..n).map(own).fold(0.0, f64::max);
+        let Some(slow) = (0..n).find(|&j| own(j) > 0.0 && own(j) < ratio * fastest) else {
+            return Ok(());
+        };
+        let fast = (0..n).find(|&j| own(j) == fastest).unwrap_or(slow);
+        // A rotation at either end: the inertia is out of proportion to the mass (or to the
+        // mounts' spacing); two translations: the mass to the mounts' rates.
+        let spec = file.powertrain.get_ref();
+        let (key, at) = if slow % 6 >= 3 || fast % 6 >= 3 {
+            ("powertrain.inertia", spec.inertia.span())
+        } else {
+            ("powertrain.mass", spec.mass.span())
+        };
+        const DOFS: [&str; 6] = ["x", "y", "z", "roll", "pitch", "yaw"];
+        let tau = std::f64::consts::TAU;
+        self.err(
+            at,
+            key,
+            format!(
+                "the {} DOF's own frequency √(k/m) is {:.3e} Hz against {:.3e} Hz for the {} \
+                 DOF: a spread past {ratio:e} is beyond what the eigen-solve resolves; \
+                 expected a mass and inertia in proportion to each other and to the mounts",
+                DOFS[slow % 6],
+                own(slow) / tau,
+                fastest / tau,
+                DOFS[fast % 6]
+            ),
         )
     }
 
@@ -480,6 +520,16 @@ impl Check<'_> {
                 "length",
             )?;
             let l = self.positive(&s.rod_length, "excitation.secondary.rod_length", "length")?;
+            if r >= l {
+                return self.err(
+                    s.crank_radius.span(),
+                    "excitation.secondary.crank_radius",
+                    format!(
+                        "a crank radius of {r} is not shorter than the rod length {l}: the \
+                         crank cannot turn (the secondary force n·m·r²·Ω²/l assumes r ≪ l)"
+                    ),
+                );
+            }
             let cylinders = *s.cylinders.get_ref();
             if cylinders != 2 && cylinders != 4 {
                 return self.err(s.cylinders.span(), "excitation.secondary.cylinders", format!("expected 2 or 4 (in-line, 180° crank: secondary force n·m·r²·Ω²/l), found {cylinders}"));
