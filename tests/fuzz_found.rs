@@ -164,6 +164,16 @@ fn check_refuses_what_a_job_would_refuse() {
     for job in ["check", "frf"] {
         refused_at(&dir, job, &text, "start_hz = 1e-300", "frequency.start_hz");
     }
+    // A misspelt seed quantity: `summary` refused it, `check` passed it.
+    let a3 = shipped("quarter_car_a3.toml");
+    let text = replaced_once(
+        &a3,
+        "quantity = \"wheel_hop.frequency_hz\"",
+        "quantity = \"wheel_hopp.frequency_hz\"",
+    );
+    for job in ["check", "summary"] {
+        refused_at(&dir, job, &text, "wheel_hopp", "seeds.quantity");
+    }
 }
 
 #[test]
