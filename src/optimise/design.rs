@@ -140,9 +140,11 @@ impl<'a> DesignSpace<'a> {
         }
         for (v, &value) in self.problem.variables.iter().zip(x) {
             match &v.target {
+                // The variable is the rate from the switching frequency up: the damper's end
+                // bushes (A.5) and its rate below the switch are the study's and stay.
                 Target::Damping(cs) => {
                     for &c in cs {
-                        case.rates[c] = crate::model::RateSchedule::constant(value);
+                        case.rates[c].rate = value;
                     }
                 }
                 Target::SeriesStiffness(cs) => {

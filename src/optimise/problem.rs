@@ -31,7 +31,8 @@ pub enum ParameterPath {
 pub enum Target {
     /// Multiplies the spring rates of these connectors (k1, k2 together: one scale).
     StiffnessScale(Vec<usize>),
-    /// Sets the viscous rate of each of these connectors (constant with frequency).
+    /// Sets the viscous rate of each of these connectors (above the switching frequency where
+    /// there is one); the end bushes and the rate below the switch stay as the case has them.
     Damping(Vec<usize>),
     /// Adds to the design case's rates of these connectors (hydraulic v_h on inherent v_i).
     AddedDamping(Vec<usize>),
