@@ -16,7 +16,7 @@ pub fn check(path: &Path) -> Result<String, StudyError> {
         path: path.to_path_buf(),
         source,
     })?;
-    if is_powertrain(&src) {
+    if crate::study::powertrain::powertrain_table(&src).is_some() {
         let s = PowertrainStudy::from_str(path, &src)?;
         let variables = s.layout.as_ref().map_or(0, |l| l.problem.variables.len());
         return Ok(format!(
@@ -35,8 +35,18 @@ pub fn check(path: &Path) -> Result<String, StudyError> {
         .optimisation
         .as_ref()
         .map_or((0, 0), |o| (o.variables.len(), o.constraints.len()));
+    // The other jobs run a study `simulate` cannot integrate; say so rather than refuse it.
+    let refused = &s.unsimulatable;
+    let simulate = match refused
+        .force_output
+        .as_ref()
+        .or(refused.bushed_case.as_ref())
+    {
+        Some(r) => format!("\nnote: `optimise simulate` refuses it: {}", r.error(path)),
+        None => String::new(),
+    };
     Ok(format!(
-        "{}: ok — \"{}\" ({}): {} bodies, {} connectors, {} cases, {} outputs, {} variables, {} constraints",
+        "{}: ok — \"{}\" ({}): {} bodies, {} connectors, {} cases, {} outputs, {} variables, {} constraints{simulate}",
         path.display(),
         s.name,
         units_word(s.units),
@@ -47,15 +57,6 @@ pub fn check(path: &Path) -> Result<String, StudyError> {
         variables,
         constraints,
     ))
-}
-
-/// A powertrain study has a `[powertrain]` table; a pitch-plane study never does.
-fn is_powertrain(src: &str) -> bool {
-    src.lines().any(|l| {
-        l.split('#')
-            .next()
-            .is_some_and(|h| h.trim() == "[powertrain]")
-    })
 }
 
 /// The spelling of `[study] units`.

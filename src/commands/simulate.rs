@@ -46,6 +46,13 @@ fn setup(study: &Study, opts: &SimulateOptions) -> Result<Simulation, JobError> 
             "the study has no [simulation] section: add one with an input ([simulation.drop], [simulation.force_history] or [simulation.road]; see the README)".into(),
         ));
     };
+    // The study loaded for every job; what only the integrator cannot do is refused here,
+    // each message located when the study was read.
+    let refused = &study.unsimulatable;
+    let bushed = refused.bushed_case.as_ref().filter(|_| opts.case.is_none());
+    if let Some(r) = refused.force_output.as_ref().or(bushed) {
+        return Err(JobError::Study(r.error(&study.path)));
+    }
     let mut sim = sim.clone();
     if let Some(d) = opts.duration {
         let samples = d * sim.sample_rate_hz;

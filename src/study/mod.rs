@@ -81,6 +81,7 @@ mod schema;
 mod schema_shake;
 mod shake_sections;
 mod simulation;
+mod unsimulatable;
 mod validate;
 mod validate_bodies;
 mod validate_estimates;
@@ -103,6 +104,7 @@ pub use magnitude::MAGNITUDE_RANGE;
 pub use shake_sections::{
     Absorber, FrequencyShift, MobilityReduction, ModeRow, ReductionRow, ShakeSections, StiffnessFit,
 };
+pub use unsimulatable::{Refusal, Unsimulatable};
 
 use crate::analysis::transient::{simulate, time_domain_case, TransientError, TransientRecord};
 use crate::model::nonlinear::Simulation;
@@ -171,6 +173,8 @@ pub struct Study {
     pub as_built_label: String,
     /// The `[simulation]` section, for `optimise simulate`.
     pub simulation: Option<Simulation>,
+    /// What `simulate` would refuse in this study (the other jobs run it).
+    pub unsimulatable: Unsimulatable,
 }
 
 impl Study {

@@ -18,7 +18,7 @@ use crate::model::nonlinear::{
     default_friction_velocity, ConnectorLaw, DamperCurve, Friction, History, ModifiedStep,
     RoadInput, RoadSurface, Simulation, SpeedTable, TransientInput,
 };
-use crate::model::{Attachment, DampingCase, Network, Probe, Quantity};
+use crate::model::{Attachment, DampingCase, Network};
 use crate::units::UnitSystem;
 
 mod data_files;
@@ -100,41 +100,9 @@ pub(super) struct Context<'a> {
     pub units: UnitSystem,
     pub network: &'a Network,
     pub cases: &'a [DampingCase],
-    pub outputs: &'a [Probe],
 }
 
 impl Context<'_> {
-    /// The time-domain integrator has no internal state for a damper on end bushes (a
-    /// Maxwell element) and records motions only: refuse both rather than integrate
-    /// something else.
-    fn frequency_domain_only(&self, case: usize, at: std::ops::Range<usize>) -> Result<()> {
-        let c = &self.cases[case];
-        if let Some(j) = c.rates.iter().position(|r| r.series_stiffness.is_some()) {
-            return self.err(
-                at,
-                "simulation.case",
-                format!(
-                    "case `{}` puts connector `{}`'s damper on end bushes (series_stiffness): \
-                     `simulate` does not integrate a Maxwell element; expected a case whose \
-                     dampers act directly (the frequency-domain commands handle it)",
-                    c.name, self.network.connectors[j].name
-                ),
-            );
-        }
-        if let Some(p) = self.outputs.iter().find(|p| p.quantity == Quantity::Force) {
-            return self.err(
-                at,
-                "outputs",
-                format!(
-                    "output `{}` is a transmitted force: `simulate` records motions only; \
-                     expected no force outputs in a study with [simulation]",
-                    p.name
-                ),
-            );
-        }
-        Ok(())
-    }
-
     fn err<T>(&self, at: std::ops::Range<usize>, key: &str, msg: impl Into<String>) -> Result<T> {
         Err(self.loc.invalid(at, key, msg))
     }
@@ -171,7 +139,6 @@ impl Context<'_> {
             Some(c) => self.loc.case(self.cases, c, "simulation.case")?,
             None => 0,
         };
-        self.frequency_domain_only(case, spec.case.as_ref().map(|c| c.span()).unwrap_or(0..0))?;
         let duration = match &spec.duration {
             Some(d) => self.positive(d, "simulation.duration", "record length in s")?,
             None => 5.0,

@@ -5,7 +5,7 @@
 //! sections in [`super::validate_shake`], `[simulation]` in [`super::simulation`].
 //!
 //! Neighbours: uses `model`, `study::error`, `study::grid`, `study::optimisation`,
-//! `study::schema`, `study::simulation`, `study::validator`.
+//! `study::schema`, `study::simulation`, `study::unsimulatable`, `study::validator`.
 
 use std::path::Path;
 
@@ -20,6 +20,16 @@ use crate::model::{DampingCase, Network};
 
 pub(super) fn parse(path: &Path, src: &str) -> Result<Study> {
     let loc = Locator { path, src };
+    if let Some(at) = super::powertrain::powertrain_table(src) {
+        return Err(loc.invalid(
+            at,
+            "powertrain",
+            "this is a powertrain study (it has a [powertrain] table), which the pitch-plane \
+             jobs (modes, summary, frf, mounts, simulate) do not read; expected a pitch-plane \
+             study, or run `optimise powertrain` on this file (its modes, frequencies and \
+             kinetic-energy shares, are ked.csv there)",
+        ));
+    }
     let file: StudyFile = toml::from_str(src).map_err(|e| loc.syntax(&e))?;
     super::duplicates::refuse_duplicates(&loc)?;
     Validator { loc: &loc, file }.run()
@@ -86,18 +96,27 @@ impl Validator<'_> {
             pareto: self.file.pareto.as_ref(),
             robust: self.file.robust.as_ref(),
         })?;
-        let simulation = match &self.file.simulation {
-            Some(spec) => Some(
-                super::simulation::Context {
+        let output_spans: Vec<_> = self.file.outputs.iter().map(|o| span(&o.name)).collect();
+        let (simulation, unsimulatable) = match &self.file.simulation {
+            Some(spec) => {
+                let ctx = super::simulation::Context {
                     loc: self.loc,
                     units,
                     network: &network,
                     cases: &cases,
-                    outputs: &outputs,
-                }
-                .run(spec)?,
-            ),
-            None => None,
+                };
+                let refused =
+                    super::unsimulatable::unsimulatable(&super::unsimulatable::Simulated {
+                        loc: self.loc,
+                        network: &network,
+                        cases: &cases,
+                        outputs: &outputs,
+                        output_spans: &output_spans,
+                        case: spec.case.as_ref(),
+                    });
+                (Some(ctx.run(spec)?), refused)
+            }
+            None => (None, Default::default()),
         };
         self.restrained(&network)?;
         let mut study = Study {
@@ -123,6 +142,7 @@ impl Validator<'_> {
             rigid_counterpart: self.rigid_counterpart()?,
             as_built_label: self.as_built_label()?,
             simulation,
+            unsimulatable,
         };
         super::optimisation::resolve_limits(self.loc, &self.file.constraints, &mut study)?;
         Ok(study)

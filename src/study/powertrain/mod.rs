@@ -48,6 +48,21 @@ use crate::units::UnitSystem;
 
 use super::StudyError;
 
+/// Where a study file's `[powertrain]` table is (its byte span), when it has one: the one
+/// thing that makes it a powertrain study. Read from the parsed TOML, so `[ powertrain ]`,
+/// `powertrain = { … }` and `[powertrain.x]` count and a `[powertrain]` in a comment or a
+/// string does not; `None` also for text that is not TOML (the loader then says where).
+pub fn powertrain_table(src: &str) -> Option<std::ops::Range<usize>> {
+    #[derive(serde::Deserialize)]
+    struct Kind {
+        powertrain: Option<toml::Spanned<toml::Value>>,
+    }
+    toml::from_str::<Kind>(src)
+        .ok()?
+        .powertrain
+        .map(|p| p.span())
+}
+
 /// The drive-torque reaction on the powertrain: torque × first gear × final drive.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DriveTorque {
