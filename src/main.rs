@@ -97,7 +97,18 @@ fn run_loaded<S, E: std::fmt::Display>(
         .out
         .clone()
         .unwrap_or_else(|| Path::new(DEFAULT_OUT_ROOT).join(stem(&study)));
-    finish(&dir, job(&study))
+    // The study's own words and its file's name (reports quote the command line).
+    let mut user_text = std::fs::read_to_string(&common.study)
+        .map(|src| shake::study::user_text(&src))
+        .unwrap_or_default();
+    user_text.push(common.study.display().to_string());
+    finish(
+        &dir,
+        job(&study).map(|mut a| {
+            a.user_text = user_text;
+            a
+        }),
+    )
 }
 
 /// Run a job on a data file (no study): output folder `--out` or `results/<file stem>/`.
@@ -120,11 +131,13 @@ fn run_on_file(
 /// done its work by then, so a failed write ends the printing and nothing else.
 fn say(text: &str) {
     let mut out = std::io::stdout().lock();
+    let text = shake::report::strip_marks(text);
     let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
 }
 
 /// A message on stderr, which may be closed as well.
 fn tell(kind: &str, text: &dyn std::fmt::Display) {
+    let text = shake::report::strip_marks(&text.to_string());
     let _ = writeln!(std::io::stderr().lock(), "{kind}: {text}");
 }
 

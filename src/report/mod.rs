@@ -7,6 +7,7 @@
 
 pub mod carpet;
 pub mod contour;
+mod finite;
 pub mod front_plot;
 pub mod html;
 pub mod markdown;
@@ -15,6 +16,8 @@ pub mod svg;
 pub mod table;
 
 use std::path::{Path, PathBuf};
+
+pub use finite::{first_non_finite, strip_marks, NON_FINITE_MARK};
 
 /// Files a command produces, by name, and what it prints.
 #[derive(Debug, Default)]
@@ -29,6 +32,9 @@ pub struct Artifacts {
     pub warnings: Vec<String>,
     /// How the run was started, for the settings table of each `.html` report.
     pub run: Option<html::RunSettings>,
+    /// Every text the input gave (the study's strings and keys): the non-finite guard reads
+    /// "Infinity" or "H-inf" there as words, not numbers.
+    pub user_text: Vec<String>,
 }
 
 impl Artifacts {
@@ -129,29 +135,12 @@ fn check_names(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), WriteError
     Ok(())
 }
 
-/// How Rust (and C, Python) print non-finite numbers; as a whole word in a written file each
-/// is a number that overflowed or a 0/0 (`-inf%`, `NaN`).
-const NON_FINITE_WORDS: [&str; 4] = ["inf", "NaN", "infinity", "Infinity"];
-
-/// The first non-finite number in a text artifact: (1-based line, the word).
-pub fn first_non_finite(contents: &[u8]) -> Option<(usize, String)> {
-    let text = String::from_utf8_lossy(contents);
-    for (i, line) in text.lines().enumerate() {
-        let word = line
-            .split(|c: char| !(c.is_alphanumeric() || c == '_'))
-            .find(|w| NON_FINITE_WORDS.contains(w));
-        if let Some(w) = word {
-            return Some((i + 1, w.to_string()));
-        }
-    }
-    None
-}
-
 /// No artifact carries a non-finite number: the one guard every table, report and plot
-/// passes, whichever formatting produced it.
+/// passes, whichever formatting produced it ([`finite`]).
 fn check_finite(artifacts: &Artifacts) -> Result<(), WriteError> {
     for (name, contents) in &artifacts.files {
-        if let Some((line, token)) = first_non_finite(contents) {
+        if let Some((line, token)) = finite::first_non_finite_beside(contents, &artifacts.user_text)
+        {
             return Err(WriteError::NonFinite {
                 name: name.clone(),
                 line,

@@ -81,18 +81,19 @@ impl Table {
 }
 
 /// Full-precision number for CSV (shortest text that reads back to the same f64). NaN, the
-/// crate's "undefined", is an empty cell; ±∞ prints as `inf`, which
-/// [`crate::report::write_artifacts`] refuses to write (an internal error: no file ever
-/// carries an overflowed number).
+/// crate's "undefined", is an empty cell; ±∞ prints as `inf` behind
+/// `NON_FINITE_MARK` (`report::finite`), which [`crate::report::write_artifacts`] refuses to write (an
+/// internal error: no file ever carries an overflowed number), whatever words surround it.
 pub fn num(x: f64) -> String {
+    let mark = super::finite::NON_FINITE_MARK;
     if x.is_finite() {
         format!("{x}")
     } else if x.is_nan() {
         String::new()
     } else if x > 0.0 {
-        "inf".into()
+        format!("{mark}inf")
     } else {
-        "-inf".into()
+        format!("-{mark}inf")
     }
 }
 

@@ -111,6 +111,30 @@ use crate::model::nonlinear::Simulation;
 use crate::model::{check_restrained, DampingCase, Load, LoadCase, Model, Network, Probe};
 use crate::units::UnitSystem;
 
+/// Every string and key of a study's TOML (names, sources, notes, units, file names): the
+/// user's words, which the output guard never reads as numbers
+/// ([`crate::report::Artifacts::user_text`]). Empty for text that is not TOML.
+pub fn user_text(src: &str) -> Vec<String> {
+    fn walk(v: &toml::Value, out: &mut Vec<String>) {
+        match v {
+            toml::Value::String(s) => out.push(s.clone()),
+            toml::Value::Array(a) => a.iter().for_each(|x| walk(x, out)),
+            toml::Value::Table(t) => {
+                for (k, x) in t {
+                    out.push(k.clone());
+                    walk(x, out);
+                }
+            }
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    if let Ok(v) = src.parse::<toml::Table>() {
+        walk(&toml::Value::Table(v), &mut out);
+    }
+    out
+}
+
 /// A thesis figure the study reproduces, compared by `optimise summary`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Seed {
