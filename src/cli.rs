@@ -329,7 +329,8 @@ pub struct LineariseArgs {
     /// Dampers per axle.
     #[arg(long)]
     pub per_axle: Option<f64>,
-    /// Units of the file: imperial (lbf, in, s; default) or si.
+    /// Units of the characteristic CSV: imperial (lbf, in/s) or si (N, m/s). Required unless
+    /// its column names state them (`velocity [in/s]`, `extension_force [lbf]` …).
     #[arg(long, value_enum)]
     pub units: Option<UnitsArg>,
 }

@@ -29,6 +29,8 @@ fn single_characteristic_with_options() {
     let run = optimise(&[
         "linearise",
         "studies/data/front_damper_fig_4_13.csv",
+        "--units",
+        "imperial",
         "--velocity-limit",
         "34",
         "--per-axle",
@@ -54,6 +56,8 @@ fn single_characteristic_with_options() {
     let run = optimise(&[
         "linearise",
         "studies/data/rear_damper_fig_4_14.csv",
+        "--units",
+        "imperial",
         "--method",
         "harmonic",
         "--amplitude",
@@ -112,6 +116,8 @@ fn bad_characteristics_are_named_by_file_line_and_column() {
         let args = [
             "linearise",
             file.to_str().unwrap(),
+            "--units",
+            "imperial",
             "--out",
             out.to_str().unwrap(),
         ];
@@ -134,7 +140,7 @@ fn bad_options_exit_2_and_write_nothing() {
         (&["--per-axle", "0"], "--per-axle"),
     ];
     for (extra, expect) in cases {
-        let mut args = vec!["linearise", front, "--out", o];
+        let mut args = vec!["linearise", front, "--units", "imperial", "--out", o];
         args.extend_from_slice(extra);
         assert_refused(&format!("{extra:?}"), &args, &out, &[expect]);
     }

@@ -123,7 +123,16 @@ fn a_negative_number_is_a_value_not_a_flag() {
     let out = dir.join("out");
     let o = out.to_str().unwrap();
     let csv = "studies/data/front_damper_fig_4_13.csv";
-    let run = optimise(&["linearise", csv, "--angle-deg", "-12", "--out", o]);
+    let run = optimise(&[
+        "linearise",
+        csv,
+        "--units",
+        "imperial",
+        "--angle-deg",
+        "-12",
+        "--out",
+        o,
+    ]);
     // Read as the number −12 (and checked as one), not as an unknown flag `-1`.
     assert!(
         !run.stderr.contains("unexpected argument"),

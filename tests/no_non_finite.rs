@@ -180,6 +180,8 @@ fn extreme_records_through_comfort_identify_and_linearise() {
             &[
                 "linearise",
                 file.to_str().unwrap(),
+                "--units",
+                "imperial",
                 "--out",
                 out.to_str().unwrap(),
             ],
@@ -191,6 +193,8 @@ fn extreme_records_through_comfort_identify_and_linearise() {
             &[
                 "linearise",
                 file.to_str().unwrap(),
+                "--units",
+                "imperial",
                 "--rubber-damping",
                 "1e300",
                 "--stiffness",

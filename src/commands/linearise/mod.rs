@@ -7,6 +7,7 @@
 //! Neighbours: uses `analysis::linearise`, `commands::reproduction`, `record`, `report`,
 //! `report::table`, `study`, `units`.
 
+mod column_units;
 mod options;
 mod plan;
 
@@ -380,13 +381,18 @@ fn uniform_spacing(v: &[f64]) -> Option<f64> {
 
 /// Read a damper characteristic file; bad rows are named by file line.
 pub fn read_curve(path: &Path) -> Result<DamperCurve, RecordError> {
-    let c = read_columns(path, &CURVE_COLUMNS, 0)?;
+    read_curve_named(path, &CURVE_COLUMNS)
+}
+
+/// [`read_curve`] with the three columns as the file names them (`velocity [in/s]` …).
+fn read_curve_named(path: &Path, names: &[&str]) -> Result<DamperCurve, RecordError> {
+    let c = read_columns(path, names, 0)?;
     let lines = c.lines;
     let Ok([v, e, f]) = <[Vec<f64>; 3]>::try_from(c.values) else {
         return Err(RecordError::Shape {
             path: path.to_path_buf(),
             row: 1,
-            message: format!("expected the columns {}", CURVE_COLUMNS.join(", ")),
+            message: format!("expected the columns {}", names.join(", ")),
         });
     };
     DamperCurve::new(v, e, f).map_err(|err| {

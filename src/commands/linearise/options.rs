@@ -9,9 +9,7 @@ use crate::report::Artifacts;
 use crate::study::MAGNITUDE_RANGE;
 use crate::units::UnitSystem;
 
-use super::{
-    linearise_curve, linearise_plan, load_plan, read_curve, Hydraulic, Method, Rubber, Setup,
-};
+use super::{linearise_curve, linearise_plan, load_plan, Hydraulic, Method, Rubber, Setup};
 use crate::commands::JobError;
 
 /// Options as typed (all optional; checked by [`run`]).
@@ -35,7 +33,7 @@ pub struct LineariseOptions {
     pub angle_deg: Option<f64>,
     /// Dampers per axle.
     pub per_axle: Option<f64>,
-    /// Units of the file [default: imperial].
+    /// Units of a characteristic CSV (required unless its column names state them).
     pub units: Option<UnitSystem>,
 }
 
@@ -84,7 +82,8 @@ pub fn run(input: &Path, options: &LineariseOptions) -> Result<Artifacts, JobErr
         return linearise_plan(&load_plan(input)?);
     }
     let method = options.method.unwrap_or(Method::ThesisArea);
-    let units = options.units.unwrap_or(UnitSystem::Imperial);
+    let header = super::column_units::curve_header(input)?;
+    let units = super::column_units::curve_units(input, &header, options.units)?;
     if method == Method::ThesisArea && options.amplitude.is_some() {
         return Err(JobError::Argument(
             "--amplitude applies to --method harmonic; the thesis-area method uses --velocity-limit".into(),
@@ -105,7 +104,10 @@ pub fn run(input: &Path, options: &LineariseOptions) -> Result<Artifacts, JobErr
     };
     let angle = checked("angle-deg", options.angle_deg, false)?.unwrap_or(0.0);
     let setup = Setup {
-        hydraulic: Hydraulic::Curve(read_curve(input)?),
+        hydraulic: Hydraulic::Curve(super::read_curve_named(
+            input,
+            &header.names.iter().map(String::as_str).collect::<Vec<_>>(),
+        )?),
         method,
         velocity_limit: checked("velocity-limit", options.velocity_limit, true)?,
         amplitude: checked("amplitude", options.amplitude, true)?,
