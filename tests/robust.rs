@@ -459,6 +459,11 @@ fn a_parameter_on_a_quantity_a_variable_sets_is_refused() {
 /// The shipped study with 2 starts, no cross-check, carpet or front (its `[robust]` as
 /// shipped), run on `threads` threads: robust.csv's text.
 fn shipped_robust_csv(threads: usize) -> String {
+    shipped_robust_run(threads).0
+}
+
+/// As [`shipped_robust_csv`]: robust.csv's text, report.md's text and stdout.
+fn shipped_robust_run(threads: usize) -> (String, String, String) {
     let text = edited(&[
         ("cross_checks = [\"nelder-mead\"]", "starts = 2"),
         ("[[carpet]]                       # the objective over the two strongest variables (41 × 41)\nx = \"mount_stiffness_scale\"\ny = \"hydraulic_front\"\n", ""),
@@ -480,7 +485,79 @@ fn shipped_robust_csv(threads: usize) -> String {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
-    std::fs::read_to_string(Path::new(&out).join("robust.csv")).unwrap()
+    let read = |f: &str| std::fs::read_to_string(Path::new(&out).join(f)).unwrap();
+    (
+        read("robust.csv"),
+        read("report.md"),
+        String::from_utf8_lossy(&run.stdout).into_owned(),
+    )
+}
+
+/// The Wilson score interval (Wilson 1927) at 95 %, written out here from its closed form
+/// rather than through the crate: z = 1.959963984540054.
+fn closed_form_wilson(p: f64, n: f64) -> (f64, f64) {
+    let z = 1.959_963_984_540_054_f64;
+    let d = 1.0 + z * z / n;
+    let centre = (p + z * z / (2.0 * n)) / d;
+    let half = z / d * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt();
+    ((centre - half).max(0.0), (centre + half).min(1.0))
+}
+
+/// Issue 20 item 15: each Monte Carlo reliability has its 95 % Wilson interval in robust.csv's
+/// added columns, in report.md and on stdout.
+#[test]
+fn each_monte_carlo_reliability_has_its_95_percent_wilson_interval() {
+    let (csv, md, stdout) = shipped_robust_run(2);
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+    };
+    assert_eq!(
+        &header[..5],
+        [
+            "name",
+            "statistic",
+            "nominal_optimum",
+            "robust_optimum",
+            "unit"
+        ]
+    );
+    let samples = 10_000.0;
+    let mut seen = 0;
+    for row in csv.lines().map(|l| l.split(',').collect::<Vec<_>>()) {
+        if row[1] != "mc_reliability" {
+            continue;
+        }
+        seen += 1;
+        for (value, low, high) in [
+            (2, "nominal_ci95_low", "nominal_ci95_high"),
+            (3, "robust_ci95_low", "robust_ci95_high"),
+        ] {
+            let p: f64 = row[value].parse().unwrap();
+            let (lo, hi) = closed_form_wilson(p, samples);
+            let (l, h): (f64, f64) = (
+                row[col(low)].parse().unwrap(),
+                row[col(high)].parse().unwrap(),
+            );
+            assert!(
+                (l - lo).abs() <= 1e-9 && (h - hi).abs() <= 1e-9,
+                "{row:?}: [{l}, {h}] vs [{lo}, {hi}]"
+            );
+            assert!(l <= p && p <= h, "{row:?}");
+        }
+    }
+    assert_eq!(seen, 3, "three constraints, three reliability rows");
+    assert!(
+        md.contains("95 % Wilson score confidence interval"),
+        "report.md states the level"
+    );
+    assert!(
+        stdout.contains("MC reliability [95 % Wilson]"),
+        "stdout: {stdout}"
+    );
 }
 
 #[test]
@@ -524,7 +601,7 @@ fn the_shipped_robust_optimum_meets_its_stated_reliability_identically_on_one_an
     // The robust optimum's optimality (issue 11 item 2): added columns, a positive multiplier
     // on the binding front travel limit, none on the slack ones, the bound flags, the KKT row.
     assert!(one.starts_with(
-        "name,statistic,nominal_optimum,robust_optimum,unit,at_bound,multiplier,multiplier_unit\n"
+        "name,statistic,nominal_optimum,robust_optimum,unit,at_bound,multiplier,multiplier_unit,"
     ));
     let columns = |name: &str, stat: &str| -> Vec<String> {
         one.lines()
@@ -558,4 +635,33 @@ fn the_shipped_robust_optimum_meets_its_stated_reliability_identically_on_one_an
     assert_eq!(damping[5], "lower", "{damping:?}");
     assert!(cell("optimality", "kkt_residual").is_finite());
     assert_eq!(columns("optimality", "converged")[3], "1");
+}
+
+/// The crate's Wilson interval against its closed forms: at p̂ = 1 the interval is
+/// [n/(n + z²), 1]; 81 of 263 at 95 % is 0.2553 to 0.3662 (the worked example of Newcombe,
+/// Stat. Med. 17, 1998, 857–872, Wilson score method); no draws, no interval.
+#[test]
+fn the_wilson_interval_matches_its_closed_form() {
+    use shake::optimise::robust::wilson::wilson_interval;
+    let z = 1.959_963_984_540_054_f64;
+    let n = 10_000;
+    let all = wilson_interval(1.0, n, 0.95).unwrap();
+    assert!(
+        (all.low - n as f64 / (n as f64 + z * z)).abs() < 1e-8,
+        "{all:?}"
+    );
+    assert!((all.high - 1.0).abs() < 1e-12, "{all:?}");
+    let i = wilson_interval(81.0 / 263.0, 263, 0.95).unwrap();
+    assert!(
+        (i.low - 0.2553).abs() < 5e-5 && (i.high - 0.3662).abs() < 5e-5,
+        "{i:?}"
+    );
+    let (lo, hi) = closed_form_wilson(0.97, 10_000.0);
+    let j = wilson_interval(0.97, 10_000, 0.95).unwrap();
+    assert!(
+        (j.low - lo).abs() < 1e-8 && (j.high - hi).abs() < 1e-8,
+        "{j:?}"
+    );
+    assert_eq!(wilson_interval(0.5, 0, 0.95), None);
+    assert_eq!(wilson_interval(f64::NAN, 10, 0.95), None);
 }

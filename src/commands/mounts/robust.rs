@@ -7,7 +7,9 @@
 //! have statistic `value`; the objective and each constraint have `nominal_parameters` (θ
 //! at nominal), the formulation's robust value (`worst_case` or `mean_plus_k_sigma`) and the
 //! Monte Carlo rows `mc_mean`, `mc_sigma`, `mc_p05`, `mc_p95`; each constraint also has
-//! `mc_reliability` (fraction of draws with g ≤ 0) and `stated_reliability`. Constraints are
+//! `mc_reliability` (fraction of draws with g ≤ 0) and `stated_reliability`; the columns
+//! `nominal_ci95_low, nominal_ci95_high, robust_ci95_low, robust_ci95_high` after the added
+//! ones hold the 95 % Wilson score interval of each `mc_reliability` (empty elsewhere). Constraints are
 //! normalised, g = value/limit − 1 (≤ 0 is feasible). Added columns `at_bound, multiplier,
 //! multiplier_unit` state the robust optimum's optimality ([`super::robust_optimality`]): a
 //! variable's bound and bound multiplier on its `value` row, a constraint's Lagrange
@@ -20,6 +22,7 @@ use crate::optimise::kkt::{kkt, Kkt};
 use crate::optimise::multistart::StartKind;
 use crate::optimise::robust::frf::{FrfScenario, UncertainFrf};
 use crate::optimise::robust::search::{robust_optimum, RobustSearch};
+use crate::optimise::robust::wilson::{wilson_interval, RELIABILITY_CONFIDENCE};
 use crate::optimise::robust::{
     monte_carlo, Formulation, MonteCarlo, ParameterTarget, Robust, RobustDesign, RobustSettings,
     Scatter, Spread, MONTE_CARLO_SAMPLES,
@@ -228,6 +231,29 @@ fn added(out: &mut [Vec<String>], columns: [String; 3]) {
     }
 }
 
+/// The 95 % Wilson score intervals of the last row's two reliabilities (nominal, robust), in
+/// the columns after the added ones.
+fn interval_columns(out: &mut [Vec<String>], a: f64, b: f64, n_a: usize, n_b: usize) {
+    let ends = |p: f64, n: usize| {
+        wilson_interval(p, n, RELIABILITY_CONFIDENCE).map_or([String::new(), String::new()], |i| {
+            [num(i.low), num(i.high)]
+        })
+    };
+    if let Some(row) = out.last_mut() {
+        row.truncate(8);
+        row.extend(ends(a, n_a));
+        row.extend(ends(b, n_b));
+    }
+}
+
+/// `p` with its 95 % Wilson interval, for the report's and stdout's tables.
+fn with_interval(p: f64, samples: usize) -> String {
+    match wilson_interval(p, samples, RELIABILITY_CONFIDENCE) {
+        Some(i) => format!("{} [{}, {}]", sig(p, 4), sig(i.low, 4), sig(i.high, 4)),
+        None => sig(p, 4),
+    }
+}
+
 /// The Monte Carlo rows of one function.
 fn spread(out: &mut Vec<Vec<String>>, name: &str, a: &Spread, b: &Spread, unit: &str) {
     push(out, name, "mc_mean", a.mean, b.mean, unit);
@@ -288,6 +314,7 @@ fn rows(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> Vec<Vec<String>> {
         spread(&mut out, n, &mn.constraints[i].1, &mr.constraints[i].1, g);
         let (a, b) = (mn.constraints[i].0, mr.constraints[i].0);
         push(&mut out, n, "mc_reliability", a, b, "1");
+        interval_columns(&mut out, a, b, rr.mc_nominal.samples, rr.mc_robust.samples);
         let sr = rr.stated_reliability;
         push(&mut out, n, "stated_reliability", sr, sr, "1");
     }
@@ -333,6 +360,10 @@ pub fn render(
         "at_bound",
         "multiplier",
         "multiplier_unit",
+        "nominal_ci95_low",
+        "nominal_ci95_high",
+        "robust_ci95_low",
+        "robust_ci95_high",
     ]);
     let mut side = Table::new(&[
         "quantity",
@@ -342,13 +373,24 @@ pub fn render(
         "unit",
     ]);
     for row in &rows {
-        csv.push(row.clone());
+        let mut full = row.clone();
+        full.resize(12, String::new());
+        csv.push(full);
         let cell = |s: &str| s.parse::<f64>().map_or(s.to_string(), |x| sig(x, 5));
+        let (a, b) = if row[1] == "mc_reliability" {
+            let p = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+            (
+                with_interval(p(&row[2]), rr.mc_nominal.samples),
+                with_interval(p(&row[3]), rr.mc_robust.samples),
+            )
+        } else {
+            (cell(&row[2]), cell(&row[3]))
+        };
         side.push(vec![
             row[0].clone(),
             row[1].replace('_', " "),
-            cell(&row[2]),
-            cell(&row[3]),
+            a,
+            b,
             row[4].clone(),
         ]);
     }
@@ -376,7 +418,7 @@ pub fn render(
         ]);
     }
     md.table(&pt);
-    md.para("Nominal and robust optimum side by side (constraints as g = value/limit − 1: ≤ 0 is feasible; `mc` rows from the Monte Carlo check):");
+    md.para("Nominal and robust optimum side by side (constraints as g = value/limit − 1: ≤ 0 is feasible; `mc` rows from the Monte Carlo check; each MC reliability is followed by its 95 % Wilson score confidence interval in brackets):");
     md.table(&side);
     optimality::section(r, &rr.optimum(), obj_unit, md);
     if !rr.best().constraints.iter().all(|c| c.value() <= 1e-9) {
@@ -426,9 +468,9 @@ fn console(r: &Nominal, rr: &RobustRun, obj_unit: &str) -> String {
     ]);
     for (i, c) in r.problem.constraints.iter().enumerate() {
         t.push(vec![
-            format!("{}, MC reliability", c.name),
-            sig(rr.mc_nominal.constraints[i].0, 4),
-            sig(rr.mc_robust.constraints[i].0, 4),
+            format!("{}, MC reliability [95 % Wilson]", c.name),
+            with_interval(rr.mc_nominal.constraints[i].0, rr.mc_nominal.samples),
+            with_interval(rr.mc_robust.constraints[i].0, rr.mc_robust.samples),
             String::new(),
         ]);
     }

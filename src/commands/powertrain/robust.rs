@@ -3,6 +3,7 @@
 
 use crate::optimise::powertrain::LayoutProblem;
 use crate::optimise::powertrain_robust::RobustLayoutOutcome;
+use crate::optimise::robust::wilson::{wilson_interval, RELIABILITY_CONFIDENCE};
 use crate::optimise::robust::{Formulation, Scatter};
 use crate::report::markdown::Markdown;
 use crate::report::table::{sig, Table};
@@ -107,19 +108,30 @@ pub(super) fn section(
     ]);
     for (i, c) in p.limit_info().iter().enumerate() {
         t.push(vec![
-            format!("{}: robust g / Monte Carlo reliability", c.name),
+            format!(
+                "{}: robust g / Monte Carlo reliability [95 % Wilson interval]",
+                c.name
+            ),
             format!(
                 "{} / {}",
                 sig(o.at_nominal.constraints[i].value(), 3),
-                sig(mc_n.constraints[i].0, 4)
+                with_interval(mc_n.constraints[i].0, mc_n.samples)
             ),
             format!(
                 "{} / {}",
                 sig(o.best.constraints[i].value(), 3),
-                sig(mc_r.constraints[i].0, 4)
+                with_interval(mc_r.constraints[i].0, mc_r.samples)
             ),
         ]);
     }
-    md.para("The least KED is shown as a share (1 = 100 %); the 5 % row is the share 95 % of the samples exceed. g ≤ 0 meets a constraint.");
+    md.para("The least KED is shown as a share (1 = 100 %); the 5 % row is the share 95 % of the samples exceed. g ≤ 0 meets a constraint. Each Monte Carlo reliability is followed by its 95 % Wilson score confidence interval in brackets.");
     md.table(&t);
+}
+
+/// A Monte Carlo reliability of `samples` draws with its 95 % Wilson score interval.
+fn with_interval(p: f64, samples: usize) -> String {
+    match wilson_interval(p, samples, RELIABILITY_CONFIDENCE) {
+        Some(i) => format!("{} [{}, {}]", sig(p, 4), sig(i.low, 4), sig(i.high, 4)),
+        None => sig(p, 4),
+    }
 }

@@ -40,6 +40,7 @@ mod monte_carlo;
 pub mod normal;
 pub mod search;
 pub mod settings;
+pub mod wilson;
 
 use std::collections::HashMap;
 
