@@ -513,5 +513,15 @@ fn commands_run_on_the_shake_study_and_compare_with_the_rigid_car() {
     assert!(
         red.starts_with("mode,thesis_theoretical,thesis_experimental,rigid_counterpart_peak_hz")
     );
-    assert!(file("summary.md").contains("Table 5.2"));
+    // The section's heading names the study's output and cases, not the thesis's table (issue 20
+    // item 2: no table name the study did not give).
+    let md = file("summary.md");
+    assert!(
+        md.contains("Decrease of `"),
+        "the Table 5.2-style section is in summary.md"
+    );
+    assert!(
+        !md.contains("Table 5.2"),
+        "no thesis table name in the report"
+    );
 }

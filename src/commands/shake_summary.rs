@@ -227,8 +227,8 @@ fn estimates_section(study: &Study, values: &BTreeMap<String, f64>, md: &mut Mar
             a.source.clone(),
         ]);
     }
-    md.heading("Effective foundation mass and Den Hartog's absorber (A.2.6, A.4)")
-        .para("Den Hartog's factor √((m1 + m7)/m7) and the optimum tuning are for a mass on springs on a FREE main mass m7 (fig. A.4.1).")
+    md.heading("Effective foundation mass and Den Hartog's absorber")
+        .para("Den Hartog's factor √((m1 + m7)/m7) and the optimum tuning are for a mass m1 on springs on a FREE main mass m7; each row's source is the study's.")
         .table(&t);
 }
 
@@ -316,8 +316,8 @@ fn mode_table_section(
         t.push(row);
     }
     out.file("mode_table.csv", csv.to_csv());
-    md.heading("Natural frequencies: the thesis (Table 5.1) beside both models (Hz)")
-        .para("Thesis columns as printed in Table 5.1. This tool's undamped modes sit in the row whose DOFs carry the largest share of their kinetic energy.")
+    md.heading("Natural frequencies: the study's reference values beside both models (Hz)")
+        .para("Reference columns as the study's `[[mode_table]]` gives them. This tool's undamped modes sit in the row whose DOFs carry the largest share of their kinetic energy.")
         .table(&t);
 }
 
@@ -376,7 +376,7 @@ fn reduction_section(
     }
     out.file("mobility_reduction.csv", csv.to_csv());
     md.heading(&format!(
-        "Decrease of `{}` at each resonance, `{}` → `{}` (Table 5.2)",
+        "Decrease of `{}` at each resonance, `{}` → `{}`",
         spec.output, spec.from_case, spec.to_case
     ))
     .para("Percentage decrease of the largest |response| in each band (a fixed band, or ±10% about the model's undamped mode dominated by the row's DOF) when the engine damping goes from the lightly damped to the damped case. The peak frequency shown is the lightly damped case's.")

@@ -101,7 +101,7 @@ fn describe(study: &Study, sim: &Simulation) -> String {
     let u = study.units;
     match &sim.input {
         TransientInput::Drop(s) => format!(
-            "drop test (§4.1.2.1): modified step to {} {} at t = {} s, rise {} s",
+            "drop test: modified step to {} {} at t = {} s, rise {} s",
             s.level,
             u.force(),
             s.start,

@@ -72,13 +72,7 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         super::robust::render(&nominal, rr, &obj_unit, &mut out, &mut md)
     });
     if let Some(dh) = &r.den_hartog {
-        md.heading("Den Hartog's absorber formulas against the numerical optimum");
-        md.para(
-            "Den Hartog refers his damping factor to c_c = 2·m1·ω7 (the main mass's frequency, 19 Hz); \
-             eq. 3.4(6) refers η1 to 2·m1·ω1 (the engine on its mounts). The rates below put both on \
-             one basis, lbf·s/in.",
-        );
-        md.table(&super::plots::den_hartog_table(dh, r));
+        super::plots::den_hartog_section(dh, r, &obj_unit, &mut md);
     }
     if !repro_md.rows.is_empty() {
         md.heading("Reproduction of the thesis").table(&repro_md);

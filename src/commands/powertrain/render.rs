@@ -304,7 +304,7 @@ fn report(
     md.image("TRA, elastic axes and mounts in three views", "views.svg");
     md.heading("Frequency placement");
     md.para(&format!(
-        "Idle firing frequency {} Hz ({} rev/min × {} / 60): Engles' rule (§1.1) asks every mode below {} × idle = {} Hz, Pickford's below {} × idle = {} Hz.{}",
+        "Idle firing frequency {} Hz ({} rev/min × {} / 60): Engles' rule asks every mode below {} × idle = {} Hz, Pickford's below {} × idle = {} Hz.{}",
         sig(study.idle_firing_hz(), 4), study.idle_rpm, study.firing_order, study.placement.idle_factor,
         sig(study.placement.idle_factor * study.idle_firing_hz(), 4), study.placement.pickford_factor,
         sig(study.placement.pickford_factor * study.idle_firing_hz(), 4),
@@ -313,10 +313,7 @@ fn report(
     md.table(placement);
     md.image("Frequency placement", "placement.svg");
     md.heading("The pitch plane");
-    md.para(&format!(
-        "Restricted to z and pitch (the other DOFs held), this layout gives {} Hz. A.2.3's pitch-plane engine on its mounts gives 7.685 and 9.042 Hz: the vertical rates and stations are the same, and the difference is the fore-aft shear rates acting at the mounts' heights below the c.g. (k_x·h² adds to the pitch stiffness), which a pitch-plane model has no place for. With the mounts at c.g. height the spatial model gives A.2.3's frequencies to 1e-10 (tests/powertrain_pitch_plane.rs).",
-        run.pitch_plane_hz.iter().map(|f| sig(*f, 5)).collect::<Vec<_>>().join(" and ")
-    ));
+    md.para(&pitch_plane_text(study, run));
     statics_section(study, run, &mut md);
     responses_section(study, run, &mut md);
     match (&study.layout, &run.layout) {
@@ -335,6 +332,41 @@ fn report(
         }
     }
     md.finish()
+}
+
+/// The z–pitch restriction's frequencies and, from the study's own mount heights, why a
+/// pitch-plane model of the same vertical rates would differ (issue 20 item 2: no other
+/// study's figures here; a study that compares with one says so in its `notes`).
+fn pitch_plane_text(study: &PowertrainStudy, run: &PowertrainRun) -> String {
+    let freqs = (run.pitch_plane_hz.iter().map(|f| sig(*f, 5)))
+        .collect::<Vec<_>>()
+        .join(" and ");
+    let system = &study.system;
+    let lever = system
+        .mounts
+        .iter()
+        .filter_map(|m| {
+            let body = system.bodies.get(m.body)?;
+            Some((m.position.z - body.centre_of_gravity.z).abs())
+        })
+        .fold(0.0_f64, f64::max);
+    let mut text =
+        format!("Restricted to z and pitch (the other DOFs held), this layout gives {freqs} Hz.");
+    if lever > 0.0 {
+        text.push_str(&format!(
+            " Its mounts sit up to {} {} above or below the c.g.: their fore-aft rates k_x act \
+             there at a lever h and add k_x·h² to the pitch stiffness (and couple fore-aft motion \
+             into pitch), which a pitch-plane model of the same vertical rates and stations has no \
+             place for.",
+            sig(lever, 4),
+            study.units.length()
+        ));
+    } else {
+        text.push_str(
+            " Its mounts sit at c.g. height: no fore-aft rate acts on pitch through a lever.",
+        );
+    }
+    text
 }
 
 fn statics_section(study: &PowertrainStudy, run: &PowertrainRun, md: &mut Markdown) {
