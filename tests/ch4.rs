@@ -10,7 +10,7 @@ use std::path::Path;
 use nalgebra::Complex;
 use shake::analysis::frf::FrfEngine;
 use shake::analysis::identify::{
-    half_power_peaks, identify, Channels, Estimate, Estimator, Settings, Treatment,
+    identified_peaks, identify, Channels, Estimate, Estimator, Settings, Treatment,
 };
 use shake::analysis::road::SplitMix64;
 use shake::analysis::spectra::{difference, remove_leading_mean, staircase, Method};
@@ -328,7 +328,7 @@ fn exponential_window_damping_is_corrected() {
     )
     .unwrap();
     let top = |e: &Estimate, tau| {
-        half_power_peaks(&e.frequencies_hz, &e.h[engine], tau)
+        identified_peaks(&e.frequencies_hz, &e.h[engine], tau)
             .into_iter()
             .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
             .unwrap()
@@ -340,12 +340,11 @@ fn exponential_window_damping_is_corrected() {
     );
     // The window adds 1/(τ ωₙ) ≈ 0.027 at 11.6 Hz; subtracting it recovers the plain figure.
     let added = 1.0 / (tau * 2.0 * std::f64::consts::PI * w.frequency_hz);
-    assert!(
-        w.measured_damping_ratio - p.damping_ratio > 0.5 * added,
-        "{w:?} vs {p:?}"
+    let (w_measured, w_zeta, p_zeta) = (
+        w.measured_damping_ratio.unwrap(),
+        w.damping_ratio.unwrap(),
+        p.damping_ratio.unwrap(),
     );
-    assert!(
-        (w.damping_ratio - p.damping_ratio).abs() < 0.1 * p.damping_ratio,
-        "{w:?} vs {p:?}"
-    );
+    assert!(w_measured - p_zeta > 0.5 * added, "{w:?} vs {p:?}");
+    assert!((w_zeta - p_zeta).abs() < 0.1 * p_zeta, "{w:?} vs {p:?}");
 }

@@ -15,6 +15,7 @@ pub mod identify;
 pub mod integrate;
 pub mod linearise;
 pub mod modes;
+pub mod peak_damping;
 pub mod peaks;
 pub mod powertrain;
 pub mod road;

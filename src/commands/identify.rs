@@ -1,5 +1,6 @@
 //! `optimise identify`: transfer mobility from recorded transients (§3.6, §4.1.2.2) →
-//! frf.csv (with coherence), peaks.csv (half-power damping, corrected for an exponential
+//! frf.csv (with coherence), peaks.csv (every interior peak: half-power damping where it is
+//! defined, else a single-mode fit or "undefined" with the reason; corrected for an exponential
 //! window) and one SVG per response, overlaid on the study's model when one is given
 //! (figs 4.29–4.32 against figs 3.5–3.10).
 //!
@@ -16,8 +17,8 @@ use nalgebra::Complex;
 
 use crate::analysis::frf::FrfEngine;
 use crate::analysis::identify::{
-    half_power_peaks, identify as estimate, low_force_warning, Channels, Estimate, Estimator,
-    IdentifiedPeak, Settings,
+    identified_peaks, identify as estimate, low_force_warning, shallow_maxima, Channels,
+    DampingMethod, Estimate, Estimator, IdentifiedPeak, Settings,
 };
 use crate::record::read_columns;
 use crate::report::svg::{render_line_plot, LinePlot, Series};
@@ -62,8 +63,10 @@ pub type ModelCurve = (String, Vec<(f64, f64)>);
 pub struct IdentifiedResponse {
     /// The output's name (the study output, or the column).
     pub label: String,
-    /// Half-power peaks of the measured |H|.
+    /// Every peak of the measured |H|, each with its damping where defined.
     pub peaks: Vec<IdentifiedPeak>,
+    /// Interior maxima less than 3 dB above their surroundings (ripple), not counted as peaks.
+    pub shallow_maxima: usize,
     /// The model's |H| over the same frequencies, per case: (case name, points).
     pub model: Vec<ModelCurve>,
     /// Unit of |H|: the study output's response per unit force when the column is a study
@@ -251,7 +254,8 @@ pub fn run(opts: &IdentifyOptions, study: Option<&Study>) -> Result<Identified, 
         responses.push(IdentifiedResponse {
             unit,
             label: r.output.clone().unwrap_or_else(|| r.column.clone()),
-            peaks: half_power_peaks(&kept_f, &kept_h, s.exponential_tau),
+            peaks: identified_peaks(&kept_f, &kept_h, s.exponential_tau),
+            shallow_maxima: shallow_maxima(&kept_h),
             model,
         });
     }
@@ -303,8 +307,16 @@ fn frf_table(id: &Identified) -> Table {
     frf
 }
 
-/// peaks.csv and the console's table of each response's largest peak.
-fn peak_tables(id: &Identified) -> (Table, Table) {
+/// A damping ratio as the tables print it: empty when undefined.
+fn ratio(x: Option<f64>) -> String {
+    x.map_or_else(String::new, num)
+}
+
+/// peaks.csv (every interior peak; added columns `damping_method, natural_frequency_hz,
+/// note`) and the console's table of each response's largest peak — a response without an
+/// interior peak in the band says so, none is left out — with the notes of the peaks whose
+/// damping is not half power.
+fn peak_tables(id: &Identified) -> (Table, Table, Vec<String>) {
     let mut peaks = Table::new(&[
         "case",
         "output",
@@ -312,8 +324,12 @@ fn peak_tables(id: &Identified) -> (Table, Table) {
         "magnitude",
         "damping_ratio",
         "measured_damping_ratio",
+        "damping_method",
+        "natural_frequency_hz",
+        "note",
     ]);
     let mut console = Table::new(&["output", "peak Hz", "|H|", "damping ratio", "model Hz"]);
+    let mut notes = Vec::new();
     for r in &id.responses {
         for p in &r.peaks {
             peaks.push(vec![
@@ -321,8 +337,11 @@ fn peak_tables(id: &Identified) -> (Table, Table) {
                 r.label.clone(),
                 num(p.frequency_hz),
                 num(p.magnitude),
-                num(p.damping_ratio),
-                num(p.measured_damping_ratio),
+                ratio(p.damping_ratio),
+                ratio(p.measured_damping_ratio),
+                p.method.name().into(),
+                ratio(p.natural_frequency_hz),
+                p.note.clone(),
             ]);
         }
         let model_peak = r
@@ -331,21 +350,48 @@ fn peak_tables(id: &Identified) -> (Table, Table) {
             .and_then(|(_, curve)| curve.iter().max_by(|a, b| a.1.total_cmp(&b.1)))
             .map(|p| sig(p.0, 3))
             .unwrap_or_default();
-        if let Some(p) = r
+        if r.shallow_maxima > 0 {
+            notes.push(format!(
+                "{}: {} local maxima less than 3 dB above their surroundings (ripple) are not counted as peaks",
+                r.label, r.shallow_maxima
+            ));
+        }
+        let Some(p) = r
             .peaks
             .iter()
             .max_by(|a, b| a.magnitude.total_cmp(&b.magnitude))
-        {
+        else {
             console.push(vec![
                 r.label.clone(),
-                sig(p.frequency_hz, 4),
-                sig(p.magnitude, 4),
-                sig(p.damping_ratio, 3),
+                "no peak in the band".into(),
+                String::new(),
+                String::new(),
                 model_peak,
             ]);
+            continue;
+        };
+        let damping = match (p.method, p.damping_ratio) {
+            (DampingMethod::HalfPower, Some(z)) => sig(z, 3),
+            (DampingMethod::SingleModeFit, Some(z)) => format!("{} (single-mode fit)", sig(z, 3)),
+            _ => "undefined".into(),
+        };
+        if p.method != DampingMethod::HalfPower {
+            notes.push(format!(
+                "{} peak at {} Hz: {}",
+                r.label,
+                sig(p.frequency_hz, 4),
+                p.note
+            ));
         }
+        console.push(vec![
+            r.label.clone(),
+            sig(p.frequency_hz, 4),
+            sig(p.magnitude, 4),
+            damping,
+            model_peak,
+        ]);
     }
-    (peaks, console)
+    (peaks, console, notes)
 }
 
 /// One response's plot: measured |H| and the model's per case.
@@ -399,7 +445,7 @@ pub fn render(id: &Identified, s: &Settings) -> Result<Artifacts, JobError> {
             response_plot(id, o, s.exponential_tau)?,
         );
     }
-    let (peaks, console) = peak_tables(id);
+    let (peaks, console, notes) = peak_tables(id);
     out.file("frf.csv", frf_table(id).to_csv());
     out.file("peaks.csv", peaks.to_csv());
     let treated: Vec<String> = id
@@ -432,6 +478,9 @@ pub fn render(id: &Identified, s: &Settings) -> Result<Artifacts, JobError> {
         },
         console.to_text()
     );
+    for n in notes {
+        out.console.push_str(&format!("note: {n}\n"));
+    }
     if let Some(w) = low_force_warning(&est.frequencies_hz, &est.low_force, s.min_force_fraction) {
         out.console.push_str(&format!("note: {w}\n"));
     }
