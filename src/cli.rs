@@ -119,6 +119,8 @@ arg_enum!(
         QuarterCar => commands::init::Template::QuarterCar,
         /// Six-DOF car with body bending (§5.2).
         Shake => commands::init::Template::Shake,
+        /// Engine/transmission on three mounts in 3-D (`optimise powertrain`).
+        Powertrain => commands::init::Template::Powertrain,
     }
 );
 
@@ -202,9 +204,12 @@ pub enum Command {
     Init {
         /// Where to write the study (TOML).
         path: PathBuf,
-        /// six-dof, quarter-car or shake.
+        /// six-dof, quarter-car, shake or powertrain.
         #[arg(long, value_enum, default_value_t = TemplateArg::SixDof)]
         template: TemplateArg,
+        /// The template's units: imperial (the thesis's lbf, in, s) or si (N, m, s, kg).
+        #[arg(long, value_enum, default_value_t = UnitsArg::Imperial)]
+        units: UnitsArg,
         /// Overwrite an existing file.
         #[arg(long)]
         force: bool,

@@ -237,8 +237,9 @@ fn main() -> ExitCode {
         Command::Init {
             path,
             template,
+            units,
             force,
-        } => match commands::init::init(path, (*template).into(), *force) {
+        } => match commands::init::init(path, (*template).into(), (*units).into(), *force) {
             Ok(()) => {
                 say(&format!("wrote {}\n", path.display()));
                 ExitCode::SUCCESS

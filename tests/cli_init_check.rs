@@ -198,3 +198,80 @@ fn the_as_built_marker_is_the_studys_label() {
         run.stderr
     );
 }
+
+/// Issue 20 item 14: the SI templates (`--units si`) and the powertrain template in both unit
+/// systems are written, pass `check` and run their main job.
+#[test]
+fn si_and_powertrain_templates_pass_check_and_run_their_main_job() {
+    let dir = scratch_dir("init_si_powertrain");
+    for (name, units, job, file) in [
+        ("six-dof", "si", "mounts", "optimum.csv"),
+        ("quarter-car", "si", "mounts", "optimum.csv"),
+        ("shake", "si", "mounts", "optimum.csv"),
+        ("powertrain", "imperial", "powertrain", "ked.csv"),
+        ("powertrain", "si", "powertrain", "ked.csv"),
+    ] {
+        let path = dir.join(format!("{name}_{units}.toml"));
+        let p = path.to_str().unwrap();
+        let init = optimise(&["init", p, "--template", name, "--units", units]);
+        assert_eq!(init.code, 0, "init {name} {units}: {}", init.stderr);
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains(&format!("units = \"{units}\"")),
+            "{name} {units}: the template's [study] units"
+        );
+        let check = optimise(&["check", p]);
+        assert_eq!(check.code, 0, "check {name} {units}: {}", check.stderr);
+        let out = dir.join(format!("{name}_{units}_out"));
+        let run = optimise(&[job, p, "--out", out.to_str().unwrap()]);
+        assert_eq!(run.code, 0, "{job} on {name} {units}: {}", run.stderr);
+        assert!(
+            out.join(file).is_file(),
+            "{job} on {name} {units}: no {file}"
+        );
+    }
+}
+
+/// Each SI template is the imperial one's physical model: the same undamped natural
+/// frequencies (unit-free) to the 6 significant figures of the conversion.
+#[test]
+fn each_si_template_has_the_natural_frequencies_of_its_imperial_one() {
+    use shake::analysis::modes::undamped_modes;
+    use shake::analysis::powertrain::modes::powertrain_modes;
+    use shake::study::powertrain::PowertrainStudy;
+    use shake::units::UnitSystem;
+
+    let dir = scratch_dir("init_si_same_model");
+    let close = |a: &[f64], b: &[f64], what: &str| {
+        assert_eq!(a.len(), b.len(), "{what}");
+        for (x, y) in a.iter().zip(b) {
+            assert!(
+                (x - y).abs() <= 2e-5 * y.abs(),
+                "{what}: {x} Hz (SI) vs {y} Hz"
+            );
+        }
+    };
+    for t in Template::ALL {
+        let write = |units: UnitSystem, tag: &str| {
+            let path = dir.join(format!("{t:?}_{tag}.toml"));
+            std::fs::write(&path, t.text_in(units)).unwrap();
+            path
+        };
+        let (si, imperial) = (
+            write(UnitSystem::Si, "si"),
+            write(UnitSystem::Imperial, "imp"),
+        );
+        let hz = |path: &Path| -> Vec<f64> {
+            if t == Template::Powertrain {
+                let s = PowertrainStudy::load(path).unwrap_or_else(|e| panic!("{e}"));
+                let modes = powertrain_modes(&s.system.assemble()).unwrap();
+                modes.iter().map(|m| m.frequency_hz).collect()
+            } else {
+                let s = Study::load(path).unwrap_or_else(|e| panic!("{e}"));
+                let modes = undamped_modes(&s.model()).unwrap();
+                modes.iter().map(|m| m.frequency_hz).collect()
+            }
+        };
+        close(&hz(&si), &hz(&imperial), &format!("{t:?}"));
+    }
+}
