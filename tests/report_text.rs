@@ -110,4 +110,8 @@ fn an_si_absorber_report_holds_no_thesis_only_text() {
         md.contains("| as built |"),
         "the as-built column is the study's label: {md}"
     );
+    assert!(
+        md.contains("| objective: peak of front_end_z (m/N) |"),
+        "the objective row names its output and the study's unit: {md}"
+    );
 }

@@ -5,7 +5,7 @@ use std::f64::consts::PI;
 
 use crate::analysis::den_hartog::{damping_factor_on, own_damping_factor, tuning_hz};
 use crate::report::markdown::Markdown;
-use crate::report::table::{plain, sig, Table};
+use crate::report::table::{labelled, plain, sig, Table};
 
 use super::run::{DenHartogRun, MountsRun};
 
@@ -74,21 +74,26 @@ pub fn den_hartog_table(dh: &DenHartogRun, r: &MountsRun, obj_unit: &str) -> Tab
     ]);
     let main_basis = |c: f64| damping_factor_on(c, m_abs, w_main);
     t.push(vec![
-        "damping factor on 2·m1·ω7 (1)".into(),
+        "damping factor on 2·m1·ω7".into(),
         sig(f.damping_factor, 3),
         sig(main_basis(c_opt), 3),
         sig(main_basis(installed), 3),
     ]);
     let own = |c: f64, k: f64| own_damping_factor(c, k, m_abs);
     t.push(vec![
-        "damping factor on 2·m1·ω1 (1)".into(),
+        "damping factor on 2·m1·ω1".into(),
         sig(own(f.optimum_rate, f.optimum_stiffness), 3),
         sig(own(c_opt, k_opt), 3),
         sig(own(installed, k_built), 3),
     ]);
     let objective = &study.outputs[r.problem.objective.measure.output].name;
+    let normalised = r.problem.objective.measure.normalise_static;
     t.push(vec![
-        format!("objective: peak of {objective} ({obj_unit})"),
+        if normalised {
+            format!("objective: peak of {objective} over its static value")
+        } else {
+            labelled(&format!("objective: peak of {objective}"), obj_unit)
+        },
         dh.objective_at_formulas
             .map_or_else(|| "not expressible by the variables".into(), |v| sig(v, 4)),
         sig(r.best().objective.value, 4),
@@ -96,9 +101,9 @@ pub fn den_hartog_table(dh: &DenHartogRun, r: &MountsRun, obj_unit: &str) -> Tab
     ]);
     // The fixed points bound the peak of the displacement over its static value: beside the
     // objective only when the objective is that same ratio.
-    if r.problem.objective.measure.normalise_static {
+    if normalised {
         t.push(vec![
-            "fixed points √(1 + 2/μ) (1, × static)".into(),
+            "fixed points √(1 + 2/μ), over the static value".into(),
             sig(f.fixed_point_magnification, 4),
             String::new(),
             String::new(),
