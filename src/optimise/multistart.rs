@@ -8,7 +8,9 @@
 //! Latin hypercube (McKay, Beckman & Conover 1979): each axis cut into `count` equal strata,
 //! one point per stratum, strata paired across axes by seeded random permutations, each point
 //! uniform within its cell. Xoshiro256++ seeded from the study's seed, so a study always
-//! draws the same starts.
+//! draws the same starts. [`decorrelated_latin_hypercube`] draws the same kind of axes and
+//! keeps, axis by axis, the least correlated of several (the mount-layout search, whose few
+//! starts span up to 64 variables).
 //!
 //! Neighbours: any [`SmoothProblem`] and any [`Solver`] of it ([`super::sqp::Slp`] in the
 //! main job).
@@ -85,19 +87,84 @@ fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
     (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// One Latin-hypercube axis of `count` points: the strata in a seeded random order
+/// (Fisher–Yates), each point uniform within its stratum.
+fn latin_column(rng: &mut Xoshiro256PlusPlus, count: usize) -> Vec<f64> {
+    let mut strata: Vec<usize> = (0..count).collect();
+    for i in (1..count).rev() {
+        let k = (rng.next_u64() % (i as u64 + 1)) as usize;
+        strata.swap(i, k);
+    }
+    strata
+        .iter()
+        .map(|&s| (s as f64 + uniform(rng)) / count as f64)
+        .collect()
+}
+
 /// `count` Latin-hypercube points in the unit cube of `dimension`, from `seed`.
 pub fn latin_hypercube(dimension: usize, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
     let mut points = vec![vec![0.0; dimension]; count];
     for j in 0..dimension {
-        let mut strata: Vec<usize> = (0..count).collect();
-        // Fisher–Yates.
-        for i in (1..count).rev() {
-            let k = (rng.next_u64() % (i as u64 + 1)) as usize;
-            strata.swap(i, k);
+        for (p, v) in points.iter_mut().zip(latin_column(&mut rng, count)) {
+            p[j] = v;
         }
-        for (p, &s) in points.iter_mut().zip(&strata) {
-            p[j] = (s as f64 + uniform(&mut rng)) / count as f64;
+    }
+    points
+}
+
+/// Candidate axes drawn per axis by [`decorrelated_latin_hypercube`].
+pub const AXIS_CANDIDATES: usize = 64;
+
+/// `v` centred and scaled to unit length (all zeros when it has no spread), so the dot
+/// product of two such vectors is their Pearson correlation.
+fn standardised(v: &[f64]) -> Vec<f64> {
+    let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let c: Vec<f64> = v.iter().map(|x| x - mean).collect();
+    let norm = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if norm > 0.0 {
+        c.iter().map(|x| x / norm).collect()
+    } else {
+        vec![0.0; v.len()]
+    }
+}
+
+/// `count` Latin-hypercube points of `dimension` that follow the points `fixed` (each of
+/// `dimension`), with the correlation between axes held down: axis by axis, the one of
+/// [`AXIS_CANDIDATES`] seeded Latin axes whose largest |Pearson correlation| with the axes
+/// already chosen — over `fixed` and the new points together — is least (a greedy form of
+/// the correlation criterion of pyDOE's `lhs`; Owen 1994 on why plain Latin hypercubes with
+/// few points and many axes correlate). When there are fewer points than axes the axes
+/// cannot all be uncorrelated, but the worst pair stays far below a plain draw's.
+pub fn decorrelated_latin_hypercube(
+    fixed: &[Vec<f64>],
+    dimension: usize,
+    count: usize,
+    seed: u64,
+) -> Vec<Vec<f64>> {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut chosen: Vec<Vec<f64>> = Vec::with_capacity(dimension);
+    let mut points = vec![vec![0.0; dimension]; count];
+    for j in 0..dimension {
+        let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        let candidates = if j == 0 { 1 } else { AXIS_CANDIDATES };
+        for _ in 0..candidates {
+            let axis = latin_column(&mut rng, count);
+            let whole: Vec<f64> = fixed.iter().map(|p| p[j]).chain(axis.iter().copied()).collect();
+            let z = standardised(&whole);
+            let worst = chosen
+                .iter()
+                .map(|c| c.iter().zip(&z).map(|(a, b)| a * b).sum::<f64>().abs())
+                .fold(0.0, f64::max);
+            if best.as_ref().is_none_or(|b| worst < b.0) {
+                best = Some((worst, axis, z));
+            }
+        }
+        if let Some((_, axis, z)) = best {
+            for (p, v) in points.iter_mut().zip(axis) {
+                p[j] = v;
+            }
+            chosen.push(z);
         }
     }
     points

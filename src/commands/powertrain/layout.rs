@@ -258,7 +258,7 @@ fn intro(p: &LayoutProblem, o: &LayoutOutcome, md: &mut Markdown) {
         .filter(|s| s.2.starts_with("converged"))
         .count();
     md.para(&format!(
-        "Maximise the least KED of the {} mode(s) in the {} frame; {} starts of the SLP with a quasi-Newton (damped BFGS) curvature term through the shared multi-start (the as-built layout first, then Halton points), {} converged, {} in the best basin; analytic eigenvalue, KED, static-deflection and mount-load sensitivities. The best design is {}.",
+        "Maximise the least KED of the {} mode(s) in the {} frame; {} starts of the SLP with a quasi-Newton (damped BFGS) curvature term through the shared multi-start (the as-built layout first, then decorrelated Latin-hypercube points), {} converged, {} in the best basin; analytic eigenvalue, KED, static-deflection and mount-load sensitivities. The best design is {}.",
         targets.join(", "),
         if p.frame == nalgebra::Matrix3::identity() { "c.g." } else { "torque-roll-axis" },
         o.starts.len(), converged, o.in_best_basin,

@@ -20,7 +20,7 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::kkt::{kkt, Kkt};
-use super::multistart::{multistart, StartKind};
+use super::multistart::{decorrelated_latin_hypercube, multistart, StartKind};
 pub mod limits;
 pub mod sensitivity;
 pub mod transmitted;
@@ -341,47 +341,28 @@ pub struct LayoutOutcome {
     pub kkt: Option<Kkt>,
 }
 
-/// Radical inverse of `k` in base `b` (Halton).
-fn radical_inverse(mut k: usize, b: usize) -> f64 {
-    let (mut x, mut f) = (0.0, 1.0 / b as f64);
-    while k > 0 {
-        x += f * (k % b) as f64;
-        k /= b;
-        f /= b as f64;
-    }
-    x
+/// Seed of the layout's space-filling starts (the study has no seed key for them), so a
+/// study always draws the same starts.
+pub const LAYOUT_SEED: u64 = 1968;
+
+/// Deterministic starts: the as-built point, then `count − 1` points of the shared
+/// decorrelated Latin hypercube ([`decorrelated_latin_hypercube`], with the as-built point
+/// counted in its correlations).
+pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
+    starts_after(problem.as_built(), count)
 }
 
-const PRIMES: [usize; 32] = [
-    2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79, 83, 89, 97,
-    101, 103, 107, 109, 113, 127, 131,
-];
-
-/// Deterministic starts: the as-built point, then Halton points (bases the first primes;
-/// more than 32 variables fall back to base 2 shifted by the index).
-pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
-    let n = problem.dimension();
-    let mut out = vec![problem.as_built()];
-    for k in 1..count {
-        out.push(
-            (0..n)
-                .map(|i| {
-                    let b = PRIMES.get(i).copied().unwrap_or(2);
-                    (radical_inverse(k, b)
-                        + if i >= PRIMES.len() {
-                            i as f64 * 0.618
-                        } else {
-                            0.0
-                        })
-                    .fract()
-                })
-                .collect(),
-        );
-    }
+/// [`starts`] from the as-built point `as_built` (unit cube).
+pub fn starts_after(as_built: Vec<f64>, count: usize) -> Vec<Vec<f64>> {
+    let n = as_built.len();
+    let mut out = vec![as_built];
+    let filling =
+        decorrelated_latin_hypercube(&out, n, count.saturating_sub(1), LAYOUT_SEED);
+    out.extend(filling);
     out
 }
 
-/// The solver from every start ([`starts`]: as built, then Halton points) through the shared
+/// The solver from every start ([`starts`]: as built, then Latin-hypercube points) through the shared
 /// multi-start ([`multistart`]: rayon, each result at its own index); the best design any start
 /// reached, never worse than the as-built one.
 pub fn optimise_layout<S: Solver<LayoutProblem> + Sync>(
