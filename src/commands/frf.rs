@@ -12,7 +12,7 @@ use crate::analysis::peaks::{refined_peaks, Peak};
 use crate::model::response_unit;
 use crate::model::response_unit_under;
 use crate::report::svg::{render_decorated, Decorations, LinePlot, Marker, Series, VerticalLine};
-use crate::report::table::{num, sig, Table};
+use crate::report::table::{num, sig, CsvRows, Table};
 use crate::report::Artifacts;
 use crate::study::{FrequencyGrid, Study};
 
@@ -106,7 +106,11 @@ fn unit_of(study: &Study, r: &CaseResponse, o: usize) -> String {
 }
 
 /// frf.csv, peaks.csv and the console's table of refined peaks.
-fn tables(study: &Study, frequencies: &[f64], results: &[CaseResponse]) -> (Table, Table, Table) {
+fn tables(
+    study: &Study,
+    frequencies: &[f64],
+    results: &[CaseResponse],
+) -> (CsvRows, Table, Table) {
     // The contracted columns, then the unit; a study with [[load_cases]] appends the load
     // case's name (appended, so scripts reading the contracted columns by position still work).
     let with_loads = study.load_cases.len() > 1;
@@ -121,7 +125,7 @@ fn tables(study: &Study, frequencies: &[f64], results: &[CaseResponse]) -> (Tabl
     if with_loads {
         columns.push("load_case");
     }
-    let mut table = Table::new(&columns);
+    let mut table = CsvRows::new(&columns);
     // peaks.csv is frf.csv's columns and a note.
     columns.push("note");
     let mut peaks = Table::new(&columns);
@@ -140,16 +144,9 @@ fn tables(study: &Study, frequencies: &[f64], results: &[CaseResponse]) -> (Tabl
             let unit = unit_of(study, r, o);
             for (i, &f) in frequencies.iter().enumerate() {
                 let h = r.response[i][o];
-                let mut row = vec![
-                    r.case.clone(),
-                    probe.name.clone(),
-                    num(f),
-                    num(h.norm()),
-                    num(h.arg().to_degrees()),
-                    unit.clone(),
-                ];
-                tail(r, &mut row);
-                table.push(row);
+                let (f, m, p) = (num(f), num(h.norm()), num(h.arg().to_degrees()));
+                let row = [&r.case, &probe.name, &f, &m, &p, &unit, &r.load_case];
+                table.push(&row[..if with_loads { 7 } else { 6 }]);
             }
             for p in &r.peaks[o] {
                 let note = if p.at_rate_switch {
@@ -347,7 +344,7 @@ pub fn frf_with(
     let results = responses_for(study, &frequencies, &loads)?;
     let (table, peaks, console) = tables(study, &frequencies, &results);
     let mut out = Artifacts::default();
-    out.file("frf.csv", table.to_csv());
+    out.file("frf.csv", table.into_bytes());
     out.file("peaks.csv", peaks.to_csv());
     let np = study.outputs.len();
     let mut plot_r: Vec<Vec<Vec<Complex<f64>>>> = Vec::with_capacity(results.len());

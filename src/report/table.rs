@@ -80,6 +80,35 @@ impl Table {
     }
 }
 
+/// CSV written row by row, the same bytes as [`Table::to_csv`] of the same cells, for
+/// tables too long to hold as cells (frf.csv at 100,000 points: two million rows, whose cells
+/// as `String`s took several times the file's size).
+pub struct CsvRows(csv::Writer<Vec<u8>>);
+
+impl CsvRows {
+    /// A CSV with this header row.
+    pub fn new(header: &[&str]) -> CsvRows {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        // Writing into a Vec cannot fail; the only error csv reports is I/O.
+        let _ = w.write_record(header);
+        CsvRows(w)
+    }
+
+    /// Append a row.
+    pub fn push<I, T>(&mut self, row: I)
+    where
+        I: IntoIterator<Item = T>,
+        T: AsRef<[u8]>,
+    {
+        let _ = self.0.write_record(row);
+    }
+
+    /// The CSV bytes.
+    pub fn into_bytes(self) -> Vec<u8> {
+        self.0.into_inner().unwrap_or_default()
+    }
+}
+
 /// Full-precision number for CSV (shortest text that reads back to the same f64). NaN, the
 /// crate's "undefined", is an empty cell; ±∞ prints as `inf`, which
 /// [`crate::report::write_artifacts`] refuses to write (an internal error: no file ever
@@ -190,5 +219,17 @@ mod tests {
         let mut t = Table::new(&["a", "b"]);
         t.push(vec!["1".into(), "x,y".into()]);
         assert_eq!(String::from_utf8(t.to_csv()).unwrap(), "a,b\n1,\"x,y\"\n");
+    }
+
+    #[test]
+    fn csv_rows_write_the_bytes_of_the_same_table() {
+        let cells = [["a", "1.5"], ["with, comma", "say \"x\""], ["", "e\nf"]];
+        let mut t = Table::new(&["name", "value"]);
+        let mut rows = CsvRows::new(&["name", "value"]);
+        for r in cells {
+            t.push(r.iter().map(|c| c.to_string()).collect());
+            rows.push(r);
+        }
+        assert_eq!(rows.into_bytes(), t.to_csv());
     }
 }

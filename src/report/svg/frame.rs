@@ -194,23 +194,29 @@ pub(super) const SIMPLIFY_TOLERANCE: f64 = 0.02;
 /// `pixels` without the vertices that lie within `tolerance` of the segment joining the
 /// kept neighbours (a greedy forward pass): dense sampled curves are mostly straight at
 /// screen scale, so this shrinks them severalfold without moving the curve.
+///
+/// Linear in the number of points: the run from the last kept vertex is tested through a
+/// [`Sleeve`] (Zhao & Saalfeld 1997), the directions from that vertex that pass within
+/// `tolerance` of every point of the run, so each candidate end costs O(1) instead of a
+/// pass over the whole run (which made 100,000 points quadratic).
 pub(super) fn simplify(pixels: &[(f64, f64)], tolerance: f64) -> Vec<(f64, f64)> {
     if pixels.len() < 3 {
         return pixels.to_vec();
     }
     let mut kept = vec![pixels[0]];
     let mut anchor = 0;
+    let mut sleeve = Sleeve::new(pixels[anchor], tolerance);
+    sleeve.include(pixels[anchor + 1]);
     let mut j = 2;
     while j < pixels.len() {
-        let (a, b) = (pixels[anchor], pixels[j]);
-        let fits = pixels[anchor + 1..j]
-            .iter()
-            .all(|&p| segment_distance(p, a, b) <= tolerance);
-        if fits {
+        if sleeve.admits(pixels[j]) {
+            sleeve.include(pixels[j]);
             j += 1;
         } else {
             anchor = j - 1;
             kept.push(pixels[anchor]);
+            sleeve = Sleeve::new(pixels[anchor], tolerance);
+            sleeve.include(pixels[anchor + 1]);
             j = anchor + 2;
         }
     }
@@ -218,17 +224,83 @@ pub(super) fn simplify(pixels: &[(f64, f64)], tolerance: f64) -> Vec<(f64, f64)>
     kept
 }
 
-/// Distance of `p` from the segment `a`–`b`.
-pub fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let (cx, cy) = (a.0 + t * dx, a.1 + t * dy);
-    ((p.0 - cx).powi(2) + (p.1 - cy).powi(2)).sqrt()
+/// The ends `b` for which the segment from `anchor` to `b` passes within `tolerance` of
+/// every point included so far: a point `p` at distance d > tolerance from the anchor needs
+/// the direction of `b` within asin(tolerance / d) of its own (its distance from the ray),
+/// and `b` at least as far out as `p` (so `p` projects inside the segment — conservative: it
+/// can keep a vertex the exact test would drop, never the other way). Points within
+/// `tolerance` of the anchor fit any segment.
+struct Sleeve {
+    anchor: (f64, f64),
+    tolerance: f64,
+    /// Allowed directions, radians, `lo ≤ hi` (unwrapped around their middle); `None`
+    /// before any point constrains them.
+    directions: Option<(f64, f64)>,
+    /// Farthest included point from the anchor.
+    reach: f64,
+    /// No direction is left: nothing more fits.
+    closed: bool,
+}
+
+impl Sleeve {
+    fn new(anchor: (f64, f64), tolerance: f64) -> Sleeve {
+        Sleeve {
+            anchor,
+            tolerance,
+            directions: None,
+            reach: 0.0,
+            closed: false,
+        }
+    }
+
+    /// Distance from the anchor and direction of `p`, the direction unwrapped to lie within
+    /// π of `near`.
+    fn polar(&self, p: (f64, f64), near: f64) -> (f64, f64) {
+        let (dx, dy) = (p.0 - self.anchor.0, p.1 - self.anchor.1);
+        let mut theta = dy.atan2(dx);
+        let tau = std::f64::consts::TAU;
+        while theta - near > std::f64::consts::PI {
+            theta -= tau;
+        }
+        while near - theta > std::f64::consts::PI {
+            theta += tau;
+        }
+        ((dx * dx + dy * dy).sqrt(), theta)
+    }
+
+    /// Whether the segment from the anchor to `b` passes within tolerance of every point
+    /// included so far.
+    fn admits(&self, b: (f64, f64)) -> bool {
+        #[cfg(test)]
+        tests::PROBES.with(|c| c.set(c.get() + 1));
+        if self.closed {
+            return false;
+        }
+        let Some((lo, hi)) = self.directions else {
+            return true;
+        };
+        let (d, theta) = self.polar(b, 0.5 * (lo + hi));
+        d >= self.reach && theta >= lo && theta <= hi
+    }
+
+    /// Narrow the sleeve to `p`.
+    fn include(&mut self, p: (f64, f64)) {
+        let near = self.directions.map_or(0.0, |(lo, hi)| 0.5 * (lo + hi));
+        let (d, theta) = self.polar(p, near);
+        if d <= self.tolerance {
+            return;
+        }
+        self.reach = self.reach.max(d);
+        let half = (self.tolerance / d).asin();
+        let (lo, hi) = match self.directions {
+            None => (theta - half, theta + half),
+            Some((lo, hi)) => (lo.max(theta - half), hi.min(theta + half)),
+        };
+        if lo > hi {
+            self.closed = true;
+        }
+        self.directions = Some((lo, hi));
+    }
 }
 
 /// A straight line segment.
@@ -291,6 +363,66 @@ pub(super) fn text_extent(size: f64, body: &str) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+/// Distance of `p` from the segment `a`–`b`.
+    fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (cx, cy) = (a.0 + t * dx, a.1 + t * dy);
+        ((p.0 - cx).powi(2) + (p.1 - cy).powi(2)).sqrt()
+    }
+
+    thread_local! {
+        /// Candidate ends [`simplify`] tested on this thread: its cost.
+        pub(super) static PROBES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    }
+
+    /// A curve sampled densely at screen scale: a gentle resonance over 600 px.
+    fn dense_curve(n: usize) -> Vec<(f64, f64)> {
+        (0..n)
+            .map(|i| {
+                let x = 600.0 * i as f64 / (n - 1) as f64;
+                let y = 200.0 - 150.0 / (1.0 + ((x - 300.0) / 40.0).powi(2));
+                (x, y)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn simplify_costs_a_bounded_number_of_tests_per_point() {
+        for n in [1_000, 100_000] {
+            let curve = dense_curve(n);
+            PROBES.with(|c| c.set(0));
+            let kept = simplify(&curve, SIMPLIFY_TOLERANCE);
+            let probes = PROBES.with(|c| c.get());
+            assert!(probes <= 2 * n, "{n} points: {probes} tests");
+            assert!(kept.len() < n / 2, "{n} points kept {}", kept.len());
+            let straight: Vec<(f64, f64)> = (0..n).map(|i| (i as f64, 0.5 * i as f64)).collect();
+            assert_eq!(simplify(&straight, SIMPLIFY_TOLERANCE).len(), 2);
+        }
+    }
+
+    #[test]
+    fn simplify_keeps_every_point_within_tolerance_of_the_drawn_curve() {
+        let mut curve = dense_curve(5_000);
+        // A spike, a reversal and repeated points: the cases a sleeve can get wrong.
+        curve[2_500].1 -= 30.0;
+        curve.extend([(590.0, 150.0), (590.0, 150.0), (610.0, 140.0)]);
+        let kept = simplify(&curve, SIMPLIFY_TOLERANCE);
+        for &p in &curve {
+            let d = kept
+                .windows(2)
+                .map(|w| segment_distance(p, w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= SIMPLIFY_TOLERANCE + 1e-9, "{p:?} is {d} px off");
+        }
+        assert_eq!((kept[0], kept[kept.len() - 1]), (curve[0], curve[curve.len() - 1]));
+    }
 
     #[test]
     fn frame_repeats_plotters_ends_and_keeps_fractions() {
