@@ -42,6 +42,25 @@ impl Artifacts {
 /// the `.` and `.tmp` of the staging name.
 pub const MAX_FILE_NAME_BYTES: usize = 250;
 
+/// Largest drawn file (`.svg`, `.html`), bytes: 32 MiB. A browser still opens that; past it a
+/// figure has more ticks, points or labels than anyone can read (a study inside every
+/// documented range could build a 213 MB chart), so the job is refused as bad input.
+pub const MAX_DRAWN_FILE_BYTES: usize = 32 << 20;
+
+/// Largest file of any other kind (tables, JSON), bytes: 1 GiB, above the largest table the
+/// documented limits allow on a shipped study (the shake study's frf.csv at 100,000 points
+/// would be about 870 MB: 99 rows of about 88 bytes per frequency).
+pub const MAX_FILE_BYTES: usize = 1 << 30;
+
+/// The size limit of the file `name`.
+pub fn file_byte_limit(name: &str) -> usize {
+    if name.ends_with(".svg") || name.ends_with(".html") {
+        MAX_DRAWN_FILE_BYTES
+    } else {
+        MAX_FILE_BYTES
+    }
+}
+
 /// Writing the output folder failed. Nothing of the job is left behind in either case.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
@@ -55,6 +74,21 @@ pub enum WriteError {
         name: String,
         /// What is wrong with it.
         why: String,
+    },
+    /// A file the job built is past its size limit ([`file_byte_limit`]): the study's numbers
+    /// make it too large to draw or read. Bad input; nothing is written.
+    #[error(
+        "`{name}` would be {bytes} bytes, past the limit of {limit} bytes for such a file; \
+         nothing was written (docs/limits.md: the study's ranges, frequencies or counts make \
+         it too large to draw)"
+    )]
+    TooLarge {
+        /// The file name.
+        name: String,
+        /// Its size.
+        bytes: usize,
+        /// The limit.
+        limit: usize,
     },
     /// The output folder cannot be created (`--out` names a file, a read-only place …).
     #[error("--out {}: cannot create the output folder: {source}", path.display())]
@@ -93,16 +127,16 @@ impl WriteError {
     /// Exit code: 2 for a name or an `--out` the user chose badly, 1 for a failing disk.
     pub fn exit_code(&self) -> u8 {
         match self {
-            WriteError::Name { .. } | WriteError::Folder { .. } => 2,
+            WriteError::Name { .. } | WriteError::Folder { .. } | WriteError::TooLarge { .. } => 2,
             WriteError::File { .. } | WriteError::NonFinite { .. } => 1,
         }
     }
 }
 
 /// Every artifact name is one file name of at most [`MAX_FILE_NAME_BYTES`], given once.
-fn check_names(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), WriteError> {
+fn check_names(dir: &Path, files: &[(&str, &[u8])]) -> Result<(), WriteError> {
     let mut seen = std::collections::HashSet::new();
-    for (name, _) in files {
+    for &(name, _) in files {
         let why = if name.is_empty() || name == "." || name == ".." {
             Some("expected a file name, found an empty one".to_string())
         } else if name.contains(['/', '\\', '\0']) {
@@ -113,7 +147,7 @@ fn check_names(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), WriteError
                  (shorten the name it is built from)",
                 name.len()
             ))
-        } else if !seen.insert(name.as_str()) {
+        } else if !seen.insert(name) {
             Some("two files of the job have this name".to_string())
         } else {
             None
@@ -121,8 +155,23 @@ fn check_names(dir: &Path, files: &[(String, Vec<u8>)]) -> Result<(), WriteError
         if let Some(why) = why {
             return Err(WriteError::Name {
                 dir: dir.to_path_buf(),
-                name: name.clone(),
+                name: name.to_string(),
                 why,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Every file within its size limit ([`file_byte_limit`]).
+fn check_sizes(files: &[(&str, &[u8])]) -> Result<(), WriteError> {
+    for &(name, contents) in files {
+        let limit = file_byte_limit(name);
+        if contents.len() > limit {
+            return Err(WriteError::TooLarge {
+                name: name.to_string(),
+                bytes: contents.len(),
+                limit,
             });
         }
     }
@@ -197,9 +246,16 @@ fn html_reports(dir: &Path, artifacts: &Artifacts) -> Vec<(String, Vec<u8>)> {
 /// created is removed again.
 pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>, WriteError> {
     check_finite(artifacts)?;
-    let mut files = artifacts.files.clone();
-    files.extend(html_reports(dir, artifacts));
+    // Borrowed, not cloned: frf.csv at 100,000 points is a few hundred MB.
+    let html = html_reports(dir, artifacts);
+    let files: Vec<(&str, &[u8])> = artifacts
+        .files
+        .iter()
+        .chain(&html)
+        .map(|(n, c)| (n.as_str(), c.as_slice()))
+        .collect();
     check_names(dir, &files)?;
+    check_sizes(&files)?;
     let created = !dir.exists();
     std::fs::create_dir_all(dir).map_err(|source| WriteError::Folder {
         path: dir.to_path_buf(),
@@ -207,7 +263,7 @@ pub fn write_artifacts(dir: &Path, artifacts: &Artifacts) -> Result<Vec<PathBuf>
     })?;
     let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
     let mut failure = None;
-    for (name, contents) in &files {
+    for &(name, contents) in &files {
         let tmp = dir.join(format!(".{name}.tmp"));
         let path = dir.join(name);
         if let Err(source) = std::fs::write(&tmp, contents) {
@@ -278,5 +334,25 @@ mod tests {
             first_non_finite(b"infinite information, info 1e300\n"),
             None
         );
+    }
+
+    #[test]
+    fn a_file_past_its_size_limit_is_refused_and_nothing_is_written() {
+        let dir = std::env::temp_dir().join(format!("shake_too_large_{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut a = Artifacts::default();
+        a.file("fine.csv", "x\n1\n");
+        a.file("chart.svg", vec![b' '; MAX_DRAWN_FILE_BYTES + 1]);
+        let e = write_artifacts(&dir, &a).unwrap_err();
+        assert!(
+            matches!(&e, WriteError::TooLarge { name, limit, .. }
+                if name == "chart.svg" && *limit == MAX_DRAWN_FILE_BYTES),
+            "{e}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        assert!(!dir.exists());
+        // A table of the same size is within its own limit.
+        assert_eq!(file_byte_limit("chart.csv"), MAX_FILE_BYTES);
+        assert!(MAX_DRAWN_FILE_BYTES < MAX_FILE_BYTES);
     }
 }

@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 
 use crate::analysis::powertrain::excitation::magnitude;
 use crate::model::spatial::Direction;
+use crate::report::contour::nice_levels;
 use crate::report::sketch::{heat_colour, Anchor, Sketch};
 use crate::report::svg::{render_line_plot, LinePlot, Scale, Series};
 use crate::report::Artifacts;
@@ -309,7 +310,12 @@ fn placement_chart(study: &PowertrainStudy, run: &PowertrainRun) -> String {
     s.finish()
 }
 
-/// The frequency axis under the placement chart, ticks every 5 or 10 Hz.
+/// Ticks of the placement chart's frequency axis: about this many round steps, whatever the
+/// span (a fixed 10 Hz step drew a million ticks for a mode at 10 MHz).
+const FREQUENCY_TICKS: usize = 8;
+
+/// The frequency axis under the placement chart: 0, then round steps (1, 2 or 5 × 10ⁿ Hz,
+/// [`nice_levels`]) up to `top_hz`.
 fn frequency_axis(
     s: &mut Sketch,
     x: &dyn Fn(f64) -> f64,
@@ -324,9 +330,10 @@ fn frequency_axis(
         1.0,
         false,
     );
-    let step = if top_hz > 40.0 { 10.0 } else { 5.0 };
-    let mut f = 0.0;
-    while f <= top_hz {
+    let levels = nice_levels(0.0, top_hz, FREQUENCY_TICKS);
+    let step = levels.first().copied().unwrap_or(top_hz);
+    let decimals = (-step.log10().floor()).clamp(0.0, 15.0) as usize;
+    for f in std::iter::once(0.0).chain(levels) {
         s.line(
             (x(f), bottom + 24.0),
             (x(f), bottom + 28.0),
@@ -336,11 +343,10 @@ fn frequency_axis(
         );
         s.text(
             (x(f), bottom + 40.0),
-            &format!("{f:.0}"),
+            &format!("{f:.decimals$}"),
             10.0,
             Anchor::Middle,
         );
-        f += step;
     }
     s.text((span.1, bottom + 54.0), "frequency (Hz)", 11.0, Anchor::End);
 }

@@ -126,6 +126,16 @@ pub enum PlotError {
         /// Title of the offending plot.
         title: String,
     },
+    /// The series hold more points than a plot draws ([`MAX_PLOT_POINTS`]).
+    #[error(
+        "plot `{title}` has {points} points, past the limit of {MAX_PLOT_POINTS} points per plot"
+    )]
+    TooManyPoints {
+        /// Title of the offending plot.
+        title: String,
+        /// Points of its series (and phase panel) together.
+        points: usize,
+    },
     /// The plotting backend failed, or an axis range was too wide to draw;
     /// `path` is `<memory>` for in-memory rendering.
     #[error("drawing `{path}`: {message}")]
@@ -160,6 +170,10 @@ pub struct VerticalLine {
 /// One series' unbroken runs of drawable points.
 type Runs = Vec<Vec<(f64, f64)>>;
 
+/// Most points of one plot, its series and phase panel together: 40 curves of the largest
+/// frequency grid (100,000 points, docs/limits.md) with its dense plotting points.
+pub const MAX_PLOT_POINTS: usize = 4_400_000;
+
 /// Height of the phase panel, px.
 const PHASE_HEIGHT: u32 = 230;
 
@@ -173,7 +187,8 @@ const PHASE_HEIGHT: u32 = 230;
 ///
 /// # Errors
 ///
-/// [`PlotError::Empty`] if nothing is drawable; [`PlotError::Draw`] if the
+/// [`PlotError::TooManyPoints`] past [`MAX_PLOT_POINTS`]; [`PlotError::Empty`] if nothing is
+/// drawable; [`PlotError::Draw`] if the
 /// backend fails or an axis range is too wide to draw (a linear span, or a
 /// log axis's ratio of ends, that overflows `f64`).
 pub fn render_line_plot(plot: &LinePlot) -> Result<String, PlotError> {
@@ -190,6 +205,18 @@ pub fn render_line_plot(plot: &LinePlot) -> Result<String, PlotError> {
 ///
 /// As [`render_line_plot`].
 pub fn render_decorated(plot: &LinePlot, decorations: &Decorations) -> Result<String, PlotError> {
+    let points: usize = plot
+        .series
+        .iter()
+        .chain(decorations.phase.unwrap_or(&[]))
+        .map(|s| s.points.len())
+        .sum();
+    if points > MAX_PLOT_POINTS {
+        return Err(PlotError::TooManyPoints {
+            title: plot.title.to_string(),
+            points,
+        });
+    }
     let segments: Vec<Runs> = plot
         .series
         .iter()
@@ -503,5 +530,24 @@ mod tests {
         assert_eq!(format_tick(1e6), "1e6");
         assert_eq!(format_tick(2.5e-4), "2.5e-4");
         assert_eq!(format_tick(0.0), "0");
+    }
+
+    #[test]
+    fn a_plot_past_its_point_limit_is_refused_before_drawing() {
+        let half = MAX_PLOT_POINTS / 2 + 1;
+        let series = vec![Series {
+            label: "a".into(),
+            points: (0..half).map(|i| (i as f64 + 1.0, 1.0)).collect(),
+        }];
+        let phase = series.clone();
+        let plot = LinePlot::frequency_response("Dense", "|H|", &series, &[]);
+        let decorations = Decorations {
+            phase: Some(&phase),
+            lines: &[],
+        };
+        match render_decorated(&plot, &decorations) {
+            Err(PlotError::TooManyPoints { points, .. }) => assert_eq!(points, 2 * half),
+            other => panic!("expected TooManyPoints, got {:?}", other.map(|s| s.len())),
+        }
     }
 }
