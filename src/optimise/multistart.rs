@@ -150,7 +150,11 @@ pub fn decorrelated_latin_hypercube(
         let candidates = if j == 0 { 1 } else { AXIS_CANDIDATES };
         for _ in 0..candidates {
             let axis = latin_column(&mut rng, count);
-            let whole: Vec<f64> = fixed.iter().map(|p| p[j]).chain(axis.iter().copied()).collect();
+            let whole: Vec<f64> = fixed
+                .iter()
+                .map(|p| p[j])
+                .chain(axis.iter().copied())
+                .collect();
             let z = standardised(&whole);
             let worst = chosen
                 .iter()
@@ -210,6 +214,21 @@ where
     P: SmoothProblem,
     S: Solver<P> + Sync,
 {
+    multistart_counted(problem, solver, starts, &|| {})
+}
+
+/// [`multistart`], calling `done` (from the worker threads) as each start finishes, so a
+/// long multi-start can show its count.
+pub fn multistart_counted<P, S>(
+    problem: &P,
+    solver: &S,
+    starts: Vec<(StartKind, Vec<f64>)>,
+    done: &(dyn Fn() + Sync),
+) -> Result<MultiStart<P::Design>, OptimiseError>
+where
+    P: SmoothProblem,
+    S: Solver<P> + Sync,
+{
     let runs: Vec<StartRun<P::Design>> = starts
         .into_par_iter()
         .map(|(kind, start)| {
@@ -217,6 +236,7 @@ where
                 .evaluate_unit(&start)
                 .and_then(|d| solver.minimise(problem, &d, &mut NoProgress))
                 .map_err(|e| e.to_string());
+            done();
             StartRun {
                 kind,
                 start,

@@ -44,9 +44,28 @@ impl Progress for Bar {
     }
 }
 
+/// The spinner's line; [`COUNTED`] while a stage counts its steps.
+const SPINNER: &str = "{spinner} {msg} [{elapsed}]";
+/// The line of a counted stage: steps done of all.
+const COUNTED: &str = "{spinner} {msg}: {pos}/{len} done [{elapsed}]";
+
+fn style(template: &str) -> ProgressStyle {
+    ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_spinner())
+}
+
 impl run::Stage for Bar {
     fn stage(&mut self, what: &str) {
+        self.0.set_style(style(SPINNER));
         self.0.set_message(what.to_string());
+    }
+
+    fn counted(&mut self, what: &str, total: usize) -> Box<dyn Fn() + Send + Sync> {
+        self.0.set_style(style(COUNTED));
+        self.0.set_length(total as u64);
+        self.0.set_position(0);
+        self.0.set_message(what.to_string());
+        let bar = self.0.clone();
+        Box::new(move || bar.inc(1))
     }
 }
 
@@ -77,10 +96,7 @@ pub fn mounts(study: &Study) -> Result<Artifacts, JobError> {
         .as_ref()
         .ok_or_else(|| nothing_to_optimise(study))?;
     let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr());
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{elapsed}]")
-            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
-    );
+    bar.set_style(style(SPINNER));
     let mut progress = Bar(bar);
     let result = run::run_mounts(study, problem, &mut progress);
     progress.0.finish_and_clear();

@@ -9,7 +9,9 @@ use crate::analysis::den_hartog::AbsorberOptimum;
 use crate::optimise::derivative_free::NelderMead;
 use crate::optimise::evaluate::{Evaluation, Evaluator};
 use crate::optimise::kkt::{kkt, Kkt};
-use crate::optimise::multistart::{best_index, latin_hypercube, multistart, MultiStart, StartKind};
+use crate::optimise::multistart::{
+    best_index, latin_hypercube, multistart_counted, MultiStart, StartKind,
+};
 use crate::optimise::problem::{Algorithm, ParameterPath, Problem, Target};
 use crate::optimise::sensitivity::gradients;
 use crate::optimise::sqp::Slp;
@@ -111,6 +113,13 @@ impl MountsRun<'_> {
 pub trait Stage: Progress + Send {
     /// A stage of the run begins.
     fn stage(&mut self, what: &str);
+
+    /// A stage of `total` independent steps begins; the returned counter (called from any
+    /// thread) marks one step done. By default nothing is counted.
+    fn counted(&mut self, what: &str, _total: usize) -> Box<dyn Fn() + Send + Sync> {
+        self.stage(what);
+        Box::new(|| {})
+    }
 }
 
 /// Run the job's computations on `problem`.
@@ -312,28 +321,29 @@ fn main_solver(
         let outcome = run(ev, algorithm, progress)?;
         return Ok((SolverRun { algorithm, outcome }, None));
     }
-    progress.stage(&format!(
-        "{} from {} starts",
-        algorithm.name(),
-        method.starts
-    ));
     let starts = start_points(ev);
+    let done = progress.counted(
+        &format!("{} from {} starts", algorithm.name(), starts.len()),
+        starts.len(),
+    );
     let ms = match algorithm {
-        Algorithm::NelderMead => multistart(
+        Algorithm::NelderMead => multistart_counted(
             ev,
             &NelderMead {
                 tolerance: method.tolerance,
                 max_iterations: method.max_iterations,
             },
             starts,
+            &*done,
         )?,
-        _ => multistart(
+        _ => multistart_counted(
             ev,
             &Slp {
                 tolerance: method.tolerance,
                 max_iterations: method.max_iterations,
             },
             starts,
+            &*done,
         )?,
     };
     let outcome = ms.best_outcome.clone();
