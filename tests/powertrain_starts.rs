@@ -71,10 +71,7 @@ fn past_32_variables_no_coordinate_repeats_or_correlates() {
 fn every_axis_of_the_space_filling_starts_is_a_latin_hypercube() {
     let starts = starts_after(vec![0.5; 21], 16);
     for k in 0..21 {
-        let mut strata: Vec<usize> = starts[1..]
-            .iter()
-            .map(|p| (p[k] * 15.0) as usize)
-            .collect();
+        let mut strata: Vec<usize> = starts[1..].iter().map(|p| (p[k] * 15.0) as usize).collect();
         strata.sort();
         assert_eq!(strata, (0..15).collect::<Vec<_>>(), "variable {k}");
     }

@@ -106,11 +106,7 @@ fn unit_of(study: &Study, r: &CaseResponse, o: usize) -> String {
 }
 
 /// frf.csv, peaks.csv and the console's table of refined peaks.
-fn tables(
-    study: &Study,
-    frequencies: &[f64],
-    results: &[CaseResponse],
-) -> (CsvRows, Table, Table) {
+fn tables(study: &Study, frequencies: &[f64], results: &[CaseResponse]) -> (CsvRows, Table, Table) {
     // The contracted columns, then the unit; a study with [[load_cases]] appends the load
     // case's name (appended, so scripts reading the contracted columns by position still work).
     let with_loads = study.load_cases.len() > 1;

@@ -356,8 +356,7 @@ pub fn starts(problem: &LayoutProblem, count: usize) -> Vec<Vec<f64>> {
 pub fn starts_after(as_built: Vec<f64>, count: usize) -> Vec<Vec<f64>> {
     let n = as_built.len();
     let mut out = vec![as_built];
-    let filling =
-        decorrelated_latin_hypercube(&out, n, count.saturating_sub(1), LAYOUT_SEED);
+    let filling = decorrelated_latin_hypercube(&out, n, count.saturating_sub(1), LAYOUT_SEED);
     out.extend(filling);
     out
 }

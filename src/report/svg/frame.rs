@@ -364,7 +364,7 @@ pub(super) fn text_extent(size: f64, body: &str) -> (f64, f64) {
 mod tests {
     use super::*;
 
-/// Distance of `p` from the segment `a`–`b`.
+    /// Distance of `p` from the segment `a`–`b`.
     fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let len2 = dx * dx + dy * dy;
@@ -421,7 +421,10 @@ mod tests {
                 .fold(f64::INFINITY, f64::min);
             assert!(d <= SIMPLIFY_TOLERANCE + 1e-9, "{p:?} is {d} px off");
         }
-        assert_eq!((kept[0], kept[kept.len() - 1]), (curve[0], curve[curve.len() - 1]));
+        assert_eq!(
+            (kept[0], kept[kept.len() - 1]),
+            (curve[0], curve[curve.len() - 1])
+        );
     }
 
     #[test]
