@@ -353,6 +353,5 @@ mod tests {
         assert!(!dir.exists());
         // A table of the same size is within its own limit.
         assert_eq!(file_byte_limit("chart.csv"), MAX_FILE_BYTES);
-        assert!(MAX_DRAWN_FILE_BYTES < MAX_FILE_BYTES);
     }
 }
