@@ -174,6 +174,17 @@ fn check_refuses_what_a_job_would_refuse() {
     for job in ["check", "summary"] {
         refused_at(&dir, job, &text, "wheel_hopp", "seeds.quantity");
     }
+    // Found by fuzz/run.sh: the same on a study with no optimisation (A.5's damper on its
+    // end rubbers), where summary reads every seed strictly.
+    let a5 = shipped("damper_a5.toml");
+    let text = replaced_once(
+        &a5,
+        "quantity = \"on_65_shore.frequency_hz\"",
+        "quantity = \"on_65_shore.finfuency_hz\"",
+    );
+    for job in ["check", "summary"] {
+        refused_at(&dir, job, &text, "finfuency", "seeds.quantity");
+    }
 }
 
 #[test]

@@ -43,7 +43,14 @@ fuzz_target!(|data: &[u8]| {
             return;
         }
     };
-    let jobs: [(&str, fn(&Study) -> Result<shake::report::Artifacts, shake::commands::JobError>); 3] = [
+    // `check` runs summary's computation too (a seed naming nothing computed is refused
+    // there): such a refusal is check's, located, not a job's surprise.
+    if let Err(shake::commands::JobError::Study(e)) = shake::commands::summary(&study) {
+        assert!(located(&e), "unlocated refusal: {e}");
+        return;
+    }
+    type Job = fn(&Study) -> Result<shake::report::Artifacts, shake::commands::JobError>;
+    let jobs: [(&str, Job); 3] = [
         ("modes", shake::commands::modes),
         ("summary", shake::commands::summary),
         ("frf", |s| shake::commands::frf(s, None, None)),
