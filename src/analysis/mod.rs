@@ -7,6 +7,7 @@
 //! below `optimise`. It knows no study files: whatever a study adds (its cases, its
 //! runs) is assembled by `study` or `commands` and handed down.
 
+pub mod band_edge;
 pub mod comfort;
 pub mod decoupled;
 pub mod den_hartog;

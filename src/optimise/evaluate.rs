@@ -7,6 +7,7 @@
 //! measures from [`super::problem`], FRF engines and refined peaks from `analysis`; the
 //! solvers, sweeps and sensitivities call [`Evaluator`].
 
+use crate::analysis::band_edge::{edge_limit, EdgeLimit, Side};
 use crate::analysis::decoupled::decoupled;
 use crate::analysis::decoupled::DecoupledEstimate;
 use crate::analysis::frf::{FrfEngine, LoadShape, SingularAt};
@@ -35,6 +36,10 @@ pub struct MeasureValue {
     /// Frequencies whose |H| the value depends on, with their values: the active peaks for a
     /// peak measure (band edges included), the quadrature points for RMS.
     pub points: Vec<(f64, f64)>,
+    /// For a peak measure whose maximum is a band edge with |H| still rising outward: that
+    /// edge and the out-of-band maximum (in the measure's units); `None` for an interior
+    /// resonance and for r.m.s. measures.
+    pub edge: Option<EdgeLimit>,
 }
 
 /// A constraint's value against its limit.
@@ -208,10 +213,23 @@ fn measure_from(
                 .unwrap_or((lo, 0.0));
             points.retain(|p| p.1 >= ACTIVE_FRACTION * value);
             points.sort_by(|a, b| b.1.total_cmp(&a.1));
+            // Only a maximum on an edge is followed outward: interior ones cost nothing.
+            let side = if at_hz == lo {
+                Some(Side::Lower)
+            } else if at_hz == hi {
+                Some(Side::Upper)
+            } else {
+                None
+            };
+            let edge = match side {
+                Some(side) => edge_limit(engine, index, at_hz, side)?.map(|e| e.scaled(s)),
+                None => None,
+            };
             Ok(MeasureValue {
                 value,
                 at_hz,
                 points,
+                edge,
             })
         }
         // A weighted r.m.s. always carries a road (validation) and is evaluated by
@@ -239,6 +257,7 @@ fn measure_from(
                 value,
                 at_hz: f64::NAN,
                 points,
+                edge: None,
             })
         }
     }
@@ -574,5 +593,6 @@ pub fn road_measure(
         value,
         at_hz: f64::NAN,
         points: vec![(f64::NAN, value)],
+        edge: None,
     })
 }

@@ -389,6 +389,7 @@ pub fn gradients(ev: &Evaluator, eval: &Evaluation) -> Result<Gradients, Singula
                         value: r.value / limit,
                         at_hz: r.at_hz,
                         points: r.points.iter().map(|&(f, a)| (f, a / limit)).collect(),
+                        edge: None,
                     };
                     g = vec![rms_gradient(&normalised, &g, n)];
                 }

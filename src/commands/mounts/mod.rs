@@ -10,6 +10,7 @@
 //! for the seeds.
 
 mod carpets;
+mod edges;
 mod front;
 mod optimality;
 mod plots;

@@ -99,7 +99,8 @@ pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
         sig(r.as_built.objective.value, 5),
         if best.feasible() { "" } else { ", INFEASIBLE" },
         super::optimality::console_text(r, &obj_unit)
-    ) + &robust_console;
+    ) + &super::edges::console(r, &obj_unit)
+        + &robust_console;
     if let Some(f) = &r.pareto {
         out.console.push_str(&super::views::front_console(r, f));
     }
@@ -353,7 +354,16 @@ fn objective_section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
         sig(best.objective.at_hz, 4),
         String::new(),
     ]);
+    t.push(vec![
+        "maximum".into(),
+        super::edges::placement(&as_built.objective),
+        super::edges::placement(&best.objective),
+        String::new(),
+    ]);
     md.heading("Objective").table(&t);
+    for line in super::edges::lines(r, obj_unit) {
+        md.para(&line);
+    }
     if r.problem.objective.measure.road.is_some() {
         let si = r.study.units.to_si().length;
         md.para(&format!(

@@ -230,6 +230,7 @@ fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
         change(a, b),
         db(a, b)
     )];
+    lines.extend(super::edges::verdict_line(r, obj_unit));
     let binds: Vec<&str> = (0..r.problem.constraints.len())
         .filter(|&i| binding(best, r.kkt.as_ref(), i))
         .map(|i| r.problem.constraints[i].name.as_str())

@@ -3,6 +3,7 @@
 //! `schema` (serde, spans); validated in `validate`, `measure` and `derived` into the
 //! problem types of [`crate::optimise::problem`] (re-exported here), which know nothing of TOML.
 
+pub(in crate::study) mod band_peaks;
 mod derived;
 mod measure;
 pub(crate) mod robust;
