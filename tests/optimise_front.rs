@@ -184,7 +184,7 @@ fn measures_that_do_not_conflict_say_so() {
     let text = replaced_once(
         &shipped(),
         "second = { name = \"noise\", output = \"force_into_body\", load_case = \"engine_secondary\" }",
-        "second = { name = \"shake_again\", output = \"body_z\", band_hz = [10, 20] }",
+        "second = { name = \"shake_again\", output = \"body_z\", band_hz = [10, 40] }",
     );
     let dir = scratch_dir("front_no_conflict");
     let path = write_study(&dir, &text);
