@@ -222,3 +222,50 @@ fn a_band_with_no_peak_to_report_is_refused_located_and_nothing_is_written() {
     assert!(stderr.contains("0.8 Hz"), "{stderr}");
     assert!(!out.exists(), "nothing is written");
 }
+
+/// Posed as it was, over 10–20 Hz, the shake study's objective is read at the 20 Hz edge; the
+/// run says so on stdout, in report.md and in the verdict, with the resonance beyond the band
+/// (6.230 (in/s²)/lbf at 20.33 Hz as built, the figure issue 19 measured over 5–40 Hz).
+#[test]
+fn an_edge_limited_objective_is_reported_with_its_out_of_band_peak() {
+    let src = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("studies/hillman_minx_1968_shake.toml"),
+    )
+    .unwrap();
+    let old = common::replaced_once(
+        &src,
+        "output = \"body_z\"\nband_hz = [10, 40]",
+        "output = \"body_z\"\nband_hz = [10, 20]",
+    );
+    let dir = common::scratch_dir("band_edges_reported");
+    std::fs::copy(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("studies/hillman_minx_1968.toml"),
+        dir.join("hillman_minx_1968.toml"),
+    )
+    .unwrap();
+    let study = dir.join("shake_10_20.toml");
+    std::fs::write(&study, old).unwrap();
+    let out = dir.join("out");
+    let run = common::optimise(&[
+        "mounts",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let as_built = "The objective as built is read at the band's upper edge, 20 Hz, where it \
+                    still rises: the resonance beyond the band peaks at 6.230 (in/s²)/lbf at 20.33 Hz";
+    assert!(run.stdout.contains(as_built), "{}", run.stdout);
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(report.contains(as_built), "{report}");
+    assert!(report.contains("upper band edge (still rising)"));
+    let verdict =
+        "The objective is edge-limited: at the optimum it is read at the band's upper edge, 20 Hz";
+    assert!(
+        run.stdout.contains(verdict) && report.contains(verdict),
+        "{}",
+        run.stdout
+    );
+    assert!(report.contains("include moving that resonance out of the band"));
+}
