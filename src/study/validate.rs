@@ -127,7 +127,6 @@ impl Validator<'_> {
         super::optimisation::resolve_limits(self.loc, &self.file.constraints, &mut study)?;
         let bands = super::optimisation::band_peaks::BandKeys {
             objective: self.file.objective.as_ref(),
-            constraints: &self.file.constraints,
             pareto: (self.file.pareto.as_ref()).map(|p| (p.first.get_ref(), p.second.get_ref())),
         };
         super::optimisation::band_peaks::check(self.loc, &bands, &study)?;

@@ -1,32 +1,29 @@
-//! A peak measure's band must hold a peak to report (issue 19). At the as-built design every
-//! peak measure of the problem — the objective, each response constraint, each [pareto]
-//! measure — has its maximum either at a resonance inside its band, or on a band edge where
-//! |H| still rises and the rise ends in a resonance within `analysis::band_edge::SEARCH_FACTOR`
-//! of the edge (reported, not refused). What is refused: a band whose maximum is an edge and
-//! whose |H| keeps rising from it to the end of that search — no resonance in the band and
-//! none within reach of it, a slope rather than a peak. Its value is whatever the edge's
-//! place on the slope makes it, so minimising it or limiting it says nothing about a
-//! resonance. The error names the band's key with the edge and the rise. A band that is a
-//! load case's speed range (an engine order from idle to maximum speed) is not refused: its
-//! edge is the engine's speed limit, a physical end, and its edge maximum is reported.
+//! A minimised peak measure's band must hold a peak to report (issue 19). At the as-built
+//! design the objective and each [pareto] measure has its maximum either at a resonance inside
+//! its band, or on a band edge where |H| still rises and the rise ends in a resonance within
+//! `analysis::band_edge::SEARCH_FACTOR` of the edge (reported, not refused). What is refused:
+//! a band whose maximum is an edge and whose |H| keeps rising from it to the end of that
+//! search — no resonance in the band and none within reach of it, a slope rather than a peak.
+//! Minimising it rewards only moving the slope, whatever the edge's place on it makes the
+//! value. The error names the band's key with the edge and the rise. Not refused, only
+//! reported: a constraint's band on a slope (a limit over a band is well defined wherever its
+//! maximum lies) and a band that is a load case's speed range (its edge is the engine's speed
+//! limit, a physical end).
 
 use std::ops::Range;
 
 use crate::analysis::band_edge::EdgeLimit;
 use crate::optimise::design::DesignSpace;
 use crate::optimise::evaluate::{Evaluator, MeasureValue};
-use crate::optimise::problem::ConstraintKind;
 use crate::report::table::{plain, sig};
 
-use super::schema::{ConstraintSpec, MeasureSpec};
+use super::schema::MeasureSpec;
 use super::{span, Locator, Result};
 
 /// The spans of the measures' bands as written, for the error's place.
 pub(in crate::study) struct BandKeys<'a> {
     /// `[objective]`.
     pub objective: Option<&'a MeasureSpec>,
-    /// `[[constraints]]`.
-    pub constraints: &'a [ConstraintSpec],
     /// `[pareto]` first and second.
     pub pareto: Option<(&'a MeasureSpec, &'a MeasureSpec)>,
 }
@@ -60,7 +57,7 @@ fn message(what: &str, m: &MeasureValue, e: &EdgeLimit) -> String {
     )
 }
 
-/// Refuse a study whose peak measure has no peak to report at the as-built design (see the
+/// Refuse a study whose minimised peak measure has no peak to report at the as-built design (see the
 /// module doc). A design the FRF cannot be solved at is left to the limits' own check.
 pub(in crate::study) fn check(
     loc: &Locator,
@@ -96,19 +93,6 @@ pub(in crate::study) fn check(
             order_band(problem.objective.measure.load_case),
         ),
     )?;
-    for (c, v) in problem.constraints.iter().zip(&e.constraints) {
-        let (Some(m), ConstraintKind::Response { load_case, .. }) = (&v.response, &c.kind) else {
-            continue;
-        };
-        let name = c.name.split('.').next().unwrap_or(&c.name);
-        let spec = keys.constraints.iter().find(|s| s.name.get_ref() == name);
-        let key = band_key(
-            &format!("constraints.{name}"),
-            spec.and_then(|s| s.band_hz.as_ref()),
-            order_band(*load_case),
-        );
-        refuse(m, &format!("constraint `{}`", c.name), key)?;
-    }
     if let (Some(p), Some((first, second))) = (&problem.pareto, keys.pareto) {
         for ((m, named), (side, spec)) in extras
             .iter()
