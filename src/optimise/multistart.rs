@@ -2,8 +2,19 @@
 //! as-built design and a seeded Latin-hypercube set — in parallel with rayon. Every start is
 //! independent and its result lands at its own index, so the answer is the same on any
 //! number of threads. The best is the least objective among the feasible results (the least
-//! violation when none is feasible), the first such on ties; a start reached the best basin
-//! when it ends feasible within [`BASIN_TOLERANCE`] of the best objective.
+//! violation when none is feasible), the first such on ties.
+//!
+//! **Same basin.** A start reached the best basin when its end is feasible, its objective
+//! is within [`BASIN_TOLERANCE`] (relative) of the best one, *and* its design is within
+//! [`BASIN_RADIUS`] of the best design on every unit-cube axis: two ends with the same value
+//! but different designs are two optima, not one found twice. When no start ends feasible,
+//! the same test on the least violation in place of the objective.
+//!
+//! **Adaptive.** [`adaptive_multistart`] runs the given starts, then adds batches of
+//! space-filling starts (each batch a Latin hypercube of its own seed, the batches in a fixed
+//! order) until [`BASIN_QUORUM`] independent starts have reached the best basin or the
+//! budget of starts is spent, and says which ([`Stop`]). Each batch runs in parallel, the
+//! batches one after another: the answer is the same on any thread count.
 //!
 //! Latin hypercube (McKay, Beckman & Conover 1979): each axis cut into `count` equal strata,
 //! one point per stratum, strata paired across axes by seeded random permutations, each point
@@ -24,6 +35,37 @@ use super::OptimiseError;
 /// Relative distance in objective within which a start counts as reaching the best basin.
 pub const BASIN_TOLERANCE: f64 = 1e-4;
 
+/// Largest distance on any unit-cube axis (a fraction of the variable's range, of its
+/// logarithm for a log variable) between a start's end and the best design for the two to
+/// count as the same basin.
+pub const BASIN_RADIUS: f64 = 1e-2;
+
+/// Independent starts that must reach the best basin before the adaptive multi-start stops
+/// adding starts.
+pub const BASIN_QUORUM: usize = 3;
+
+/// Why the adaptive multi-start stopped adding starts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// [`BASIN_QUORUM`] or more starts reached the best basin.
+    Quorum,
+    /// The budget of starts was spent first.
+    Budget,
+    /// A fixed set of starts, run once ([`multistart`]).
+    Fixed,
+}
+
+impl Stop {
+    /// Short name, for optimum.csv's `multistart_termination`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stop::Quorum => "basin_quorum",
+            Stop::Budget => "budget_spent",
+            Stop::Fixed => "fixed_starts",
+        }
+    }
+}
+
 /// Where a start came from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StartKind {
@@ -33,6 +75,8 @@ pub enum StartKind {
     AsBuilt,
     /// The i-th Latin-hypercube point.
     SpaceFilling(usize),
+    /// A known design given to start from (an optimum of a neighbouring problem).
+    Warm(String),
 }
 
 impl std::fmt::Display for StartKind {
@@ -41,6 +85,7 @@ impl std::fmt::Display for StartKind {
             StartKind::Study => f.write_str("study start"),
             StartKind::AsBuilt => f.write_str("as built"),
             StartKind::SpaceFilling(i) => write!(f, "Latin hypercube {}", i + 1),
+            StartKind::Warm(what) => write!(f, "warm start ({what})"),
         }
     }
 }
@@ -65,8 +110,11 @@ pub struct MultiStart<D> {
     pub best: usize,
     /// The best run's outcome.
     pub best_outcome: Outcome<D>,
-    /// Runs that ended in the best basin (feasible, objective within [`BASIN_TOLERANCE`]).
+    /// Runs that ended in the best basin (see the module's doc: feasible, objective within
+    /// [`BASIN_TOLERANCE`], design within [`BASIN_RADIUS`]).
     pub in_best_basin: usize,
+    /// Why no more starts were added.
+    pub stop: Stop,
 }
 
 impl<D> MultiStart<D> {
@@ -143,7 +191,80 @@ where
     P: SmoothProblem,
     S: Solver<P> + Sync,
 {
-    let runs: Vec<StartRun<P::Design>> = starts
+    let runs = run_starts(problem, solver, starts);
+    tally(problem, runs, Stop::Fixed)
+}
+
+/// How far the adaptive multi-start may go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Most starts in all (the given ones included), at least 1.
+    pub max_starts: usize,
+    /// Starts per added batch, at least 1.
+    pub batch: usize,
+    /// Seed of the added batches' Latin hypercubes.
+    pub seed: u64,
+}
+
+/// Solve from these starting points, then add space-filling ones until [`BASIN_QUORUM`]
+/// starts reach the best basin or `budget.max_starts` is spent (see the module's doc). The
+/// entry point for any re-solve that knows good designs to start from: pass them as
+/// [`StartKind::Warm`] starts beside the usual ones. `Err` only when no start could be
+/// evaluated at all.
+pub fn adaptive_multistart<P, S>(
+    problem: &P,
+    solver: &S,
+    starts: Vec<(StartKind, Vec<f64>)>,
+    budget: Budget,
+) -> Result<MultiStart<P::Design>, OptimiseError>
+where
+    P: SmoothProblem,
+    S: Solver<P> + Sync,
+{
+    let mut starts = starts;
+    starts.truncate(budget.max_starts.max(1));
+    let mut runs = run_starts(problem, solver, starts);
+    let (mut added, mut round) = (0, 0u64);
+    loop {
+        round += 1;
+        let ms = tally(problem, runs, Stop::Quorum)?;
+        if ms.in_best_basin >= BASIN_QUORUM {
+            return Ok(ms);
+        }
+        let room = budget.max_starts.saturating_sub(ms.runs.len());
+        if room == 0 {
+            return Ok(MultiStart {
+                stop: Stop::Budget,
+                ..ms
+            });
+        }
+        runs = ms.runs;
+        let count = budget.batch.max(1).min(room);
+        // A batch seed of its own (golden-ratio increments keep the streams apart).
+        let seed = budget
+            .seed
+            .wrapping_add(round.wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let batch: Vec<(StartKind, Vec<f64>)> = latin_hypercube(problem.dimension(), count, seed)
+            .into_iter()
+            .enumerate()
+            .map(|(i, u)| (StartKind::SpaceFilling(added + i), u))
+            .collect();
+        added += count;
+        runs.extend(run_starts(problem, solver, batch));
+    }
+}
+
+/// Each start's run, in the order given (parallel).
+fn run_starts<P, S>(
+    problem: &P,
+    solver: &S,
+    starts: Vec<(StartKind, Vec<f64>)>,
+) -> Vec<StartRun<P::Design>>
+where
+    P: SmoothProblem,
+    S: Solver<P> + Sync,
+{
+    starts
         .into_par_iter()
         .map(|(kind, start)| {
             let outcome = problem
@@ -156,7 +277,15 @@ where
                 outcome,
             }
         })
-        .collect();
+        .collect()
+}
+
+/// The best of `runs` and how many reached its basin.
+fn tally<P: SmoothProblem>(
+    problem: &P,
+    runs: Vec<StartRun<P::Design>>,
+    stop: Stop,
+) -> Result<MultiStart<P::Design>, OptimiseError> {
     let outcomes: Vec<Option<&Outcome<P::Design>>> =
         runs.iter().map(|r| r.outcome.as_ref().ok()).collect();
     let Some(best) = best_index(problem, &outcomes) else {
@@ -169,24 +298,43 @@ where
         )));
     };
     let best_outcome = runs[best].outcome.clone().map_err(OptimiseError::Solver)?;
-    let b = &best_outcome.best;
-    let (fb, feasible) = (problem.objective(b), problem.feasible(b));
     let in_best_basin = outcomes
         .iter()
         .flatten()
-        .filter(|o| {
-            feasible
-                && problem.feasible(&o.best)
-                && problem.objective(&o.best) - fb
-                    <= BASIN_TOLERANCE * fb.abs().max(f64::MIN_POSITIVE)
-        })
+        .filter(|o| same_basin(problem, &best_outcome.best, &o.best))
         .count();
     Ok(MultiStart {
         runs,
         best,
         best_outcome,
         in_best_basin,
+        stop,
     })
+}
+
+/// True when `end` lies in the basin of `best` (see the module's doc); for an infeasible
+/// `best` (no start found a feasible design) the same test on the least violation instead of
+/// the objective, so that a problem with no feasible design stops once three starts agree on
+/// how close it comes.
+pub fn same_basin<P: SmoothProblem>(problem: &P, best: &P::Design, end: &P::Design) -> bool {
+    let measure = |d: &P::Design| {
+        if problem.feasible(best) {
+            problem.objective(d)
+        } else {
+            problem.violation(d)
+        }
+    };
+    if problem.feasible(best) != problem.feasible(end) {
+        return false;
+    }
+    let fb = measure(best);
+    let close_in_value = measure(end) - fb <= BASIN_TOLERANCE * fb.abs().max(f64::MIN_POSITIVE);
+    close_in_value
+        && problem
+            .position(best)
+            .iter()
+            .zip(problem.position(end))
+            .all(|(a, b)| (a - b).abs() <= BASIN_RADIUS)
 }
 
 #[cfg(test)]

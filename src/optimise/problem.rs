@@ -265,6 +265,9 @@ pub const DEFAULT_STARTS: usize = 16;
 /// Most `starts` a study may ask for.
 pub const MAX_STARTS: usize = 1024;
 
+/// Default `max_starts` of `[method]`: the adaptive multi-start's budget of starts.
+pub const DEFAULT_MAX_STARTS: usize = 256;
+
 /// Solver settings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Method {
@@ -279,6 +282,10 @@ pub struct Method {
     /// Starts of the multi-start SLP: the study's start, the as-built design and
     /// `starts − 2` Latin-hypercube points (just the study's start when 1).
     pub starts: usize,
+    /// The adaptive multi-start's budget: it adds batches of `starts` space-filling starts
+    /// until the best basin is reached by enough starts or this many have run (at least
+    /// `starts`).
+    pub max_starts: usize,
     /// Solvers run as cross-checks beside the main one.
     pub cross_checks: Vec<Algorithm>,
 }

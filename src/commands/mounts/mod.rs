@@ -10,6 +10,7 @@
 //! for the seeds.
 
 mod carpets;
+pub mod conflict;
 mod front;
 mod optimality;
 mod plots;

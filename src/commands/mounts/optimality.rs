@@ -6,6 +6,7 @@
 use crate::model::{response_unit_under, LoadPoint};
 use crate::optimise::evaluate::ConstraintValue;
 use crate::optimise::kkt::Bound;
+use crate::optimise::multistart::{Stop, BASIN_QUORUM, BASIN_RADIUS, BASIN_TOLERANCE};
 use crate::optimise::problem::ConstraintKind;
 use crate::report::markdown::Markdown;
 use crate::report::table::{dimensionless, num, sig, unit_cell, Table};
@@ -84,14 +85,67 @@ pub fn multiplier(r: &MountsRun, i: usize) -> Option<f64> {
     Some(k.constraint_multipliers[i] / limit.max(f64::MIN_POSITIVE))
 }
 
+/// A constraint within this of its limit (normalised, g ≥ −ACTIVE_TOLERANCE) is active: the
+/// SLP stops within its trust-radius tolerance of a limit, not on it (1.5e-6 on an SI car's
+/// 1.5 mm travel limit with the default tolerance), and the multiplier LP prices it.
+pub const ACTIVE_TOLERANCE: f64 = 1e-5;
+
+/// A constraint's state at the reported design: the one view that stdout, report.md,
+/// optimum.csv and the verdict print.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LimitState {
+    /// Room to its limit: multiplier zero by complementary slackness.
+    Slack,
+    /// At its limit, with its multiplier (objective units per unit of the constraint's
+    /// quantity; `None` without a KKT solution).
+    Active(Option<f64>),
+    /// Beyond its limit: the design does not meet it.
+    Violated,
+}
+
+/// Constraint `i`'s state at the reported design.
+pub fn limit_state(r: &MountsRun, i: usize) -> LimitState {
+    state_of(&r.best().constraints[i], multiplier(r, i))
+}
+
+/// A constraint value's state, with its multiplier (if known): violated beyond the
+/// feasibility test's 10⁻⁹, active within [`ACTIVE_TOLERANCE`] of its limit, else slack.
+pub fn state_of(c: &ConstraintValue, multiplier: Option<f64>) -> LimitState {
+    if c.normalised > 1e-9 {
+        LimitState::Violated
+    } else if c.normalised >= -ACTIVE_TOLERANCE {
+        LimitState::Active(multiplier.map(|m| m.max(0.0)))
+    } else {
+        LimitState::Slack
+    }
+}
+
+/// True when constraint `i` is at its limit at the reported design.
+pub fn active(r: &MountsRun, i: usize) -> bool {
+    matches!(limit_state(r, i), LimitState::Active(_))
+}
+
 /// Constraint `i`'s multiplier for people: "0 (slack)" for a constraint with room to its
 /// limit (complementary slackness: its dual is zero up to the LP's round-off, which printed
-/// as 1e-14 reads as a price), "n/a" without a KKT solution.
+/// as 1e-14 reads as a price), "active, multiplier 0" for one at its limit that costs
+/// nothing, "violated" for one the design does not meet, "n/a" without a KKT solution.
 pub fn multiplier_text(r: &MountsRun, i: usize) -> String {
-    match multiplier(r, i) {
-        None => "n/a".into(),
-        Some(_) if r.best().constraints[i].normalised < -1e-6 => "0 (slack)".into(),
-        Some(m) => sig(m, 3),
+    match limit_state(r, i) {
+        LimitState::Slack => "0 (slack)".into(),
+        LimitState::Violated => "violated (not met)".into(),
+        LimitState::Active(None) => "active, n/a".into(),
+        LimitState::Active(Some(m)) if m == 0.0 => "active, multiplier 0".into(),
+        LimitState::Active(Some(m)) => sig(m, 3),
+    }
+}
+
+/// Constraint `i`'s multiplier as optimum.csv writes it: the printed view's number (0 when
+/// slack), empty without a KKT solution or when violated.
+pub fn multiplier_value(r: &MountsRun, i: usize) -> Option<f64> {
+    match limit_state(r, i) {
+        LimitState::Slack => multiplier(r, i).map(|_| 0.0),
+        LimitState::Active(m) => m,
+        LimitState::Violated => None,
     }
 }
 
@@ -157,9 +211,10 @@ fn summary_line(r: &MountsRun, obj_unit: &str) -> String {
         });
     let starts = r.multistart.as_ref().map_or(String::new(), |m| {
         format!(
-            "; {} of {} starts reached the best basin",
+            "; {} of {} starts reached the best basin ({})",
             m.in_best_basin,
-            m.runs.len()
+            m.runs.len(),
+            stop_text(m.stop, r.problem.method.max_starts)
         )
     });
     format!(
@@ -169,30 +224,68 @@ fn summary_line(r: &MountsRun, obj_unit: &str) -> String {
     )
 }
 
+/// Why the multi-start stopped adding starts, in words.
+pub fn stop_text(stop: Stop, max_starts: usize) -> String {
+    match stop {
+        Stop::Quorum => {
+            format!("stopped adding starts: {BASIN_QUORUM} reached it (budget {max_starts} starts)")
+        }
+        Stop::Budget => format!(
+            "budget of {max_starts} starts spent before {BASIN_QUORUM} reached it: the best \
+             basin may not be the global one"
+        ),
+        Stop::Fixed => "a fixed set of starts".into(),
+    }
+}
+
+/// Variable `i`'s bound multiplier in objective units per the variable's own unit (the
+/// objective's gain per unit of the bound moved outward): the KKT's multiplier per
+/// unit-cube length over dx/du at the bound (upper − lower on a linear axis, x ln(upper/lower)
+/// on a log one). `None` when free or without a KKT solution.
+pub fn bound_multiplier(r: &MountsRun, i: usize) -> Option<f64> {
+    let k = r.kkt.as_ref()?;
+    let v = &r.problem.variables[i];
+    let at = match k.bounds[i] {
+        Bound::Free => return None,
+        Bound::Lower => v.lower,
+        Bound::Upper => v.upper,
+    };
+    let dx_du = if v.log {
+        at * (v.upper / v.lower).ln()
+    } else {
+        v.upper - v.lower
+    };
+    Some(k.bound_multipliers[i] / dx_du.abs().max(f64::MIN_POSITIVE))
+}
+
+/// The unit of variable `i`'s bound multiplier: objective units per the variable's unit.
+pub fn bound_multiplier_unit(r: &MountsRun, obj_unit: &str, i: usize) -> String {
+    let unit = &r.problem.variables[i].unit;
+    if dimensionless(unit) {
+        format!("{obj_unit} per unit")
+    } else {
+        format!("{obj_unit} per {unit}")
+    }
+}
+
 /// Optimum.csv's added columns (at_bound, multiplier, multiplier_unit) for variable `i`.
-pub fn variable_columns(r: &MountsRun, i: usize) -> Vec<String> {
+pub fn variable_columns(r: &MountsRun, obj_unit: &str, i: usize) -> Vec<String> {
     let bound = match r.kkt.as_ref().map(|k| k.bounds[i]) {
         Some(Bound::Lower) => "lower",
         Some(Bound::Upper) => "upper",
         _ => "",
     };
-    let m = r.kkt.as_ref().map_or(f64::NAN, |k| k.bound_multipliers[i]);
-    vec![
-        bound.into(),
-        if bound.is_empty() {
-            String::new()
-        } else {
-            num(m)
-        },
-        String::new(),
-    ]
+    match bound_multiplier(r, i) {
+        Some(m) => vec![bound.into(), num(m), bound_multiplier_unit(r, obj_unit, i)],
+        None => vec![bound.into(), String::new(), String::new()],
+    }
 }
 
 /// Optimum.csv's added columns for constraint `i`.
 pub fn constraint_columns(r: &MountsRun, obj_unit: &str, i: usize) -> Vec<String> {
     vec![
         String::new(),
-        multiplier(r, i).map_or(String::new(), num),
+        multiplier_value(r, i).map_or(String::new(), num),
         multiplier_unit(r, obj_unit, i),
     ]
 }
@@ -257,15 +350,22 @@ pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
             }
         }
         md.para(&format!(
-            "Multi-start: {} from {} starts (the study's start, the as-built design and a Latin \
-             hypercube seeded {}), {} evaluations in all; best from the {}; {} reached the best \
-             basin (feasible, objective within 10⁻⁴).",
+            "Multi-start: {} from {} starts (the study's start, the as-built design and Latin \
+             hypercubes seeded from {}: a first batch of {}, then batches of {} while fewer than \
+             {BASIN_QUORUM} starts had reached the best basin), {} evaluations in all; best from \
+             the {}; {} reached the best basin (feasible, objective within {} relative and the \
+             design within {} of the best on every unit-cube axis); {}.",
             r.main.algorithm.name(),
             ms.runs.len(),
             r.problem.method.seed,
+            r.problem.method.starts,
+            r.problem.method.starts,
             ms.evaluations(),
             ms.runs[ms.best].kind,
             ms.in_best_basin,
+            sig(BASIN_TOLERANCE, 1),
+            sig(BASIN_RADIUS, 1),
+            stop_text(ms.stop, r.problem.method.max_starts),
         ));
         md.table(&t);
     }

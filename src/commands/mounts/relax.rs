@@ -1,13 +1,16 @@
-//! The binding limits of an optimum relaxed 10 % and re-solved (one SLP run from the optimum
-//! each, in parallel), for the verdict ([`super::verdict`]); run in the job's run stage.
+//! The binding limits of an optimum relaxed 10 % and re-solved, for the verdict
+//! ([`super::verdict`]); run in the job's run stage. Each re-solve is the study's adaptive
+//! multi-start ([`super::run::search`]) started from the optimum and the main multi-start's
+//! distinct end points (then space-filling starts while its best basin lacks a quorum): the
+//! optimum is feasible for the looser problem and is one of the starts, so a looser limit
+//! can never report a worse objective than the tighter one.
 
 use rayon::prelude::*;
 
 use crate::optimise::evaluate::{Evaluation, Evaluator};
 use crate::optimise::kkt::Kkt;
-use crate::optimise::problem::{ConstraintKind, LimitBasis, Problem};
-use crate::optimise::solver::{NoProgress, Solver};
-use crate::optimise::sqp::Slp;
+use crate::optimise::multistart::StartKind;
+use crate::optimise::problem::{ConstraintKind, Problem};
 use crate::optimise::DesignSpace;
 
 use super::super::JobError;
@@ -26,31 +29,34 @@ pub struct Relaxed {
     pub objective: Option<f64>,
 }
 
-/// True when the study poses its problem against the as-built car.
+/// True when the study has a response limit (relative to the as-built car or absolute):
+/// then the verdict is written and its binding limits are relaxed.
 pub fn wanted(problem: &Problem) -> bool {
-    problem.constraints.iter().any(|c| {
-        matches!(
-            c.kind,
-            ConstraintKind::Response {
-                basis: LimitBasis::RelativeToAsBuilt { .. },
-                ..
-            }
-        )
-    })
+    problem
+        .constraints
+        .iter()
+        .any(|c| matches!(c.kind, ConstraintKind::Response { .. }))
 }
 
-/// A response constraint binds when it is within 10⁻⁶ of its limit with a positive multiplier.
+/// A constraint is worth relaxing when it is active ([`super::optimality::state_of`]: at its
+/// limit, not beyond it) with a positive multiplier.
 pub fn binding(best: &Evaluation, kkt: Option<&Kkt>, i: usize) -> bool {
-    best.constraints[i].normalised > -1e-6 && kkt.is_some_and(|k| k.constraint_multipliers[i] > 0.0)
+    let m = kkt.map(|k| k.constraint_multipliers[i]);
+    matches!(
+        super::optimality::state_of(&best.constraints[i], m),
+        super::optimality::LimitState::Active(Some(m)) if m > 0.0
+    )
 }
 
-/// Re-solve with each binding response limit relaxed by 10 %, one at a time, from `best`;
-/// the re-solves are independent, so they run in parallel (results in constraint order, the
-/// first error in that order reported: the same on any thread count).
+/// Re-solve with each binding response limit relaxed by 10 %, one at a time, from `warm`
+/// (the optimum first, unit cube); the re-solves are independent, so they run in parallel
+/// (results in constraint order, the first error in that order reported: the same on any
+/// thread count).
 pub fn relaxations(
     ev: &Evaluator,
     best: &Evaluation,
     kkt: Option<&Kkt>,
+    warm: &[(StartKind, Vec<f64>)],
 ) -> Result<Vec<Relaxed>, JobError> {
     let problem = ev.space.problem;
     let binding: Vec<usize> = (0..problem.constraints.len())
@@ -58,14 +64,18 @@ pub fn relaxations(
         .collect();
     let solved: Vec<Result<Option<Relaxed>, JobError>> = binding
         .par_iter()
-        .map(|&i| relaxation(ev, best, i))
+        .map(|&i| relaxation(ev, warm, i))
         .collect();
     solved.into_iter().filter_map(Result::transpose).collect()
 }
 
-/// Constraint `i`'s limit relaxed by [`RELAXATION`] and the problem re-solved from `best`;
+/// Constraint `i`'s limit relaxed by [`RELAXATION`] and the problem re-solved from `warm`;
 /// `None` when it is not a response constraint.
-fn relaxation(ev: &Evaluator, best: &Evaluation, i: usize) -> Result<Option<Relaxed>, JobError> {
+fn relaxation(
+    ev: &Evaluator,
+    warm: &[(StartKind, Vec<f64>)],
+    i: usize,
+) -> Result<Option<Relaxed>, JobError> {
     let problem = ev.space.problem;
     let mut relaxed = problem.clone();
     let ConstraintKind::Response { limit, .. } = &mut relaxed.constraints[i].kind else {
@@ -74,18 +84,10 @@ fn relaxation(ev: &Evaluator, best: &Evaluation, i: usize) -> Result<Option<Rela
     *limit *= 1.0 + RELAXATION;
     let new_limit = *limit;
     let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, &relaxed));
-    let slp = Slp {
-        tolerance: problem.method.tolerance,
-        max_iterations: problem.method.max_iterations,
-    };
-    let start = ev2.evaluate(&best.x)?;
-    let outcome = slp.minimise(&ev2, &start, &mut NoProgress)?;
-    let found = &outcome.best;
+    let found = super::run::search(&ev2, warm.to_vec())?.best_outcome.best;
     Ok(Some(Relaxed {
         constraint: i,
         limit: new_limit,
-        objective: found
-            .feasible()
-            .then(|| found.objective.value.min(best.objective.value)),
+        objective: found.feasible().then_some(found.objective.value),
     }))
 }

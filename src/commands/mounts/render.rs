@@ -14,9 +14,6 @@ use super::run::MountsRun;
 use crate::commands::reproduction;
 use crate::model::response_unit_under;
 
-/// Designs within this fraction of a limit count as on it (an active constraint).
-const ACTIVE_TOLERANCE: f64 = 1e-3;
-
 /// Turn the run into its files.
 pub fn render(r: &MountsRun) -> Result<Artifacts, JobError> {
     let study = r.study;
@@ -146,7 +143,7 @@ fn optimum_csv(r: &MountsRun, obj_unit: &str) -> Table {
         push_row(
             &mut t,
             vec![v.name.clone(), num(*x), v.unit.clone()],
-            super::optimality::variable_columns(r, i),
+            super::optimality::variable_columns(r, obj_unit, i),
         );
     }
     push_row(
@@ -259,6 +256,15 @@ fn estimate_and_status_rows(r: &MountsRun, obj_unit: &str, t: &mut Table) {
                 "starts_in_best_basin".into(),
                 ms.in_best_basin.to_string(),
                 format!("of {}", ms.runs.len()),
+            ],
+            blank(),
+        );
+        push_row(
+            t,
+            vec![
+                "multistart_termination".into(),
+                ms.stop.name().into(),
+                format!("budget {}", r.problem.method.max_starts),
             ],
             blank(),
         );
@@ -382,18 +388,15 @@ fn constraints_table(r: &MountsRun) -> Table {
         .zip(r.best().constraints.iter().zip(&r.as_built.constraints))
         .enumerate()
     {
-        let active = b.normalised.abs() <= ACTIVE_TOLERANCE;
         t.push(vec![
             labelled(&c.name, &constraint_unit(r.study, &c.kind)),
             sig(a.value, 4),
             sig(b.value, 4),
             sig(b.margin, 3),
-            if active {
-                "**active**".into()
-            } else if b.normalised > 0.0 {
-                "violated".into()
-            } else {
-                String::new()
+            match super::optimality::limit_state(r, i) {
+                super::optimality::LimitState::Active(_) => "**active**".into(),
+                super::optimality::LimitState::Violated => "violated".into(),
+                super::optimality::LimitState::Slack => String::new(),
             },
             super::optimality::multiplier_text(r, i),
             super::optimality::multiplier_unit(r, &obj_unit, i),
@@ -452,27 +455,24 @@ fn status_text(r: &MountsRun) -> Option<String> {
 }
 
 fn infeasible_text(r: &MountsRun, best: &Evaluation) -> String {
-    let Some((i, c)) = best
+    if let Some(c) = &r.conflict {
+        return format!(
+            "no feasible design: {}",
+            super::verdict::conflict_text(r, c)
+        );
+    }
+    let broken: Vec<&str> = best
         .constraints
         .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.normalised.total_cmp(&b.1.normalised))
-    else {
-        return "no feasible design".into();
-    };
-    // The best this constraint reached anywhere we looked.
-    let mut least = c.value.min(r.as_built.constraints[i].value);
-    for carpet in &r.carpets {
-        for e in &carpet.evaluations {
-            least = least.min(e.constraints[i].value);
-        }
-    }
-    let limit = c.value + c.margin;
+        .zip(&r.problem.constraints)
+        .filter(|(c, _)| c.normalised > 1e-9)
+        .map(|(_, con)| con.name.as_str())
+        .collect();
     format!(
-        "no feasible design: constraint `{}` cannot be met (limit {}, best achievable value found {})",
-        r.problem.constraints[i].name,
-        sig(limit, 4),
-        sig(least, 4)
+        "no feasible design: the best design found breaks {} (no set of up to {} limits was \
+         found that cannot be met together)",
+        broken.join(", "),
+        super::conflict::MAX_CONFLICT
     )
 }
 

@@ -9,7 +9,9 @@ use crate::analysis::den_hartog::AbsorberOptimum;
 use crate::optimise::derivative_free::NelderMead;
 use crate::optimise::evaluate::{Evaluation, Evaluator};
 use crate::optimise::kkt::{kkt, Kkt};
-use crate::optimise::multistart::{best_index, latin_hypercube, multistart, MultiStart, StartKind};
+use crate::optimise::multistart::{
+    adaptive_multistart, best_index, latin_hypercube, Budget, MultiStart, StartKind,
+};
 use crate::optimise::problem::{Algorithm, ParameterPath, Problem, Target};
 use crate::optimise::sensitivity::gradients;
 use crate::optimise::sqp::Slp;
@@ -81,9 +83,11 @@ pub struct MountsRun<'a> {
     pub summary: BTreeMap<String, f64>,
     /// The robust optimum and its Monte Carlo check, when the study has `[robust]`.
     pub robust: Option<super::robust::RobustRun>,
-    /// Each binding response limit relaxed 10 % and re-solved (studies posed against the
-    /// as-built car only: [`super::relax::wanted`]).
+    /// Each binding response limit relaxed 10 % and re-solved (studies with a response
+    /// limit: [`super::relax::wanted`]).
     pub relaxed: Vec<super::relax::Relaxed>,
+    /// When no design meets every limit: the smallest set that cannot be met together.
+    pub conflict: Option<super::conflict::Conflict>,
     /// Static sag under the bodies' weights of every connector whose rate a variable sets,
     /// as built and at the optimum (what the pitch-plane model can say of static sag).
     pub static_sag: Vec<super::sag::SagRow>,
@@ -156,7 +160,17 @@ pub fn run_mounts<'a>(
     if problem.robust.is_some() {
         progress.stage("robust design");
     }
-    let after = after_optimum(&ev, &starts, &as_built, best, kkt.as_ref(), prepared);
+    let warm = warm_starts(&ev, best, multistart.as_ref());
+    let conflict = if best.feasible() {
+        None
+    } else {
+        progress.stage("no feasible design: the smallest set of limits that conflict");
+        let violated: Vec<usize> = (0..best.constraints.len())
+            .filter(|&i| best.constraints[i].normalised > 1e-9)
+            .collect();
+        super::conflict::conflict(&ev, &violated, &warm)?
+    };
+    let after = after_optimum(&ev, &warm, &starts, &as_built, best, kkt.as_ref(), prepared);
     let (relaxed, carpets, pareto) = (after.relaxed?, after.carpets?, after.pareto?);
     let objective_gradient = objective_gradient(&ev, best)?;
     let static_sag = super::sag::sag_rows(&ev, study.units, &as_built.x, &best.x);
@@ -187,6 +201,7 @@ pub fn run_mounts<'a>(
         summary: super::super::quantities(study)?.values,
         robust,
         relaxed,
+        conflict,
         static_sag,
         main,
     })
@@ -243,6 +258,7 @@ struct AfterOptimum {
 /// other core beside it. Each gives the numbers it gives alone, on any thread count.
 fn after_optimum(
     ev: &Evaluator,
+    warm: &[(StartKind, Vec<f64>)],
     starts: &[(StartKind, Vec<f64>)],
     as_built: &Evaluation,
     best: &Evaluation,
@@ -266,7 +282,7 @@ fn after_optimum(
                         || super::carpets::carpets(ev, &problem.carpets, best, as_built),
                         || {
                             if super::relax::wanted(problem) {
-                                super::relax::relaxations(ev, best, kkt)
+                                super::relax::relaxations(ev, best, kkt, warm)
                             } else {
                                 Ok(Vec::new())
                             }
@@ -274,10 +290,11 @@ fn after_optimum(
                     )
                 },
                 || {
-                    problem
-                        .robust
-                        .as_ref()
-                        .map(|settings| super::robust::run(ev, settings, best, starts.to_vec()))
+                    problem.robust.as_ref().map(|settings| {
+                        let mut from = vec![warm[0].clone()];
+                        from.extend_from_slice(starts);
+                        super::robust::run(ev, settings, best, from)
+                    })
                 },
             )
         },
@@ -313,36 +330,86 @@ fn main_solver(
         return Ok((SolverRun { algorithm, outcome }, None));
     }
     progress.stage(&format!(
-        "{} from {} starts",
+        "{} from {} starts, adding up to {} until the best basin is reached {} times",
         algorithm.name(),
-        method.starts
+        method.starts,
+        method.max_starts,
+        crate::optimise::multistart::BASIN_QUORUM
     ));
-    let starts = start_points(ev);
-    let ms = match algorithm {
-        Algorithm::NelderMead => multistart(
+    let ms = search(ev, start_points(ev))?;
+    let outcome = ms.best_outcome.clone();
+    Ok((SolverRun { algorithm, outcome }, Some(ms)))
+}
+
+/// The study's adaptive multi-start from `starts` (unit cube) with its main solver (the SLP
+/// unless Nelder–Mead is asked for) and its `[method]` budget: the main job's search, and
+/// every re-solve's that must not report worse than the problem it loosens.
+pub fn search(
+    ev: &Evaluator,
+    starts: Vec<(StartKind, Vec<f64>)>,
+) -> Result<MultiStart<Evaluation>, JobError> {
+    let method = &ev.space.problem.method;
+    // `starts = 1` asks for one local run: then nothing is added to the given starts.
+    let budget = Budget {
+        max_starts: if method.starts <= 1 {
+            starts.len()
+        } else {
+            method.max_starts
+        },
+        batch: method.starts,
+        seed: method.seed,
+    };
+    Ok(match method.algorithm {
+        Algorithm::NelderMead => adaptive_multistart(
             ev,
             &NelderMead {
                 tolerance: method.tolerance,
                 max_iterations: method.max_iterations,
             },
             starts,
+            budget,
         )?,
-        _ => multistart(
+        _ => adaptive_multistart(
             ev,
             &Slp {
                 tolerance: method.tolerance,
                 max_iterations: method.max_iterations,
             },
             starts,
+            budget,
         )?,
-    };
-    let outcome = ms.best_outcome.clone();
-    Ok((SolverRun { algorithm, outcome }, Some(ms)))
+    })
+}
+
+/// The starts of a re-solve near the optimum `best`: `best` itself, then the end point of
+/// each of the main multi-start's runs, in the runs' order. The ends are kept even where
+/// several lie in one basin: each came from an independent start, so the re-solve's basin
+/// count means what the main search's does.
+pub fn warm_starts(
+    ev: &Evaluator,
+    best: &Evaluation,
+    multistart: Option<&MultiStart<Evaluation>>,
+) -> Vec<(StartKind, Vec<f64>)> {
+    use crate::optimise::smooth::SmoothProblem;
+    let mut out = vec![(StartKind::Warm("the optimum".into()), ev.position(best))];
+    out.extend(
+        multistart
+            .into_iter()
+            .flat_map(|m| &m.runs)
+            .filter_map(|r| {
+                let o = r.outcome.as_ref().ok()?;
+                Some((
+                    StartKind::Warm(format!("end of the {}", r.kind)),
+                    ev.position(&o.best),
+                ))
+            }),
+    );
+    out
 }
 
 /// The multi-start's starts: the study's start, the as-built design and `starts − 2`
 /// Latin-hypercube points, in the unit cube.
-pub(super) fn start_points(ev: &Evaluator) -> Vec<(StartKind, Vec<f64>)> {
+pub fn start_points(ev: &Evaluator) -> Vec<(StartKind, Vec<f64>)> {
     let method = &ev.space.problem.method;
     let clamp = |u: Vec<f64>| u.into_iter().map(|v| v.clamp(0.0, 1.0)).collect::<Vec<_>>();
     let mut starts = vec![(StartKind::Study, clamp(ev.space.to_unit(&ev.space.start())))];

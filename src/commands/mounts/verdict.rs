@@ -2,8 +2,10 @@
 //! bushes should be (each variable as built → optimum), what binds and what relaxing it by
 //! 10 % buys (re-solved, not extrapolated), which variables sit on a bound and what the bound
 //! costs, and what the optimum costs in noise, travel and road holding against the as-built
-//! car. Written for studies posed against the as-built car (a `limit_relative_to_as_built`
-//! on some constraint): the answer to "what should they be, and what does it cost".
+//! car. Written for every study with a response limit, relative to the as-built car or
+//! absolute: the answer to "what should they be, and what does it cost". When no design
+//! meets every limit it says so: the design is "the best found", violated limits are "not
+//! met" (never binding), and a limit the as-built car already breaks is named.
 //!
 //! The re-solves are [`super::relax`]'s, in the job's run stage; [`section`] and [`console`]
 //! only format the [`MountsRun`].
@@ -13,8 +15,8 @@ use crate::optimise::problem::{ConstraintKind, LimitBasis};
 use crate::report::markdown::Markdown;
 use crate::report::table::{sig, unit_after, unit_cell, Table};
 
-use super::optimality::{constraint_unit, multiplier};
-use super::relax::{binding, Relaxed, RELAXATION};
+use super::optimality::{active, constraint_unit, limit_of, limit_state, LimitState};
+use super::relax::{Relaxed, RELAXATION};
 use super::run::MountsRun;
 
 /// "+12 %" or "−3.4 %" from `from` to `to`; "" when `from` is 0.
@@ -91,8 +93,9 @@ fn bound_cost(r: &MountsRun, obj_unit: &str, i: usize) -> String {
         Bound::Upper => ("upper", v.upper),
     };
     let multiplier = format!(
-        "bound multiplier {} {obj_unit} per unit-cube length",
-        sig(k.bound_multipliers[i], 3)
+        "bound multiplier {} {}",
+        sig(super::optimality::bound_multiplier(r, i).unwrap_or(0.0), 3),
+        super::optimality::bound_multiplier_unit(r, obj_unit, i)
     );
     if held_by_constraints(r, i) {
         // The objective's own slope points into the box: the binding limits price it out.
@@ -148,7 +151,8 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
         let (a, b) = (r.as_built.constraints[i].value, best.constraints[i].value);
         let limit = b + best.constraints[i].margin;
         let relaxed = r.relaxed.iter().find(|x| x.constraint == i);
-        let binds = binding(best, r.kkt.as_ref(), i);
+        let state = limit_state(r, i);
+        let binds = matches!(state, LimitState::Active(_));
         t.push(vec![
             c.name.clone(),
             sig(a, 4),
@@ -159,15 +163,19 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
             },
             limit_text(&c.kind, limit),
             unit_cell(&constraint_unit(r.study, &c.kind)),
-            if binds { "yes" } else { "no" }.into(),
-            match multiplier(r, i) {
-                None => "n/a".into(),
-                Some(_) if !binds => "0 (slack)".into(),
-                Some(m) => format!(
+            match state {
+                LimitState::Active(_) => "yes",
+                LimitState::Slack => "no",
+                LimitState::Violated => "violated",
+            }
+            .into(),
+            match state {
+                LimitState::Active(Some(_)) => format!(
                     "{} {}",
-                    sig(m, 3),
+                    super::optimality::multiplier_text(r, i),
                     super::optimality::multiplier_unit(r, obj_unit, i)
                 ),
+                _ => super::optimality::multiplier_text(r, i),
             },
             match relaxed {
                 Some(Relaxed {
@@ -176,7 +184,10 @@ fn constraints_table(r: &MountsRun, obj_unit: &str) -> Table {
                 Some(Relaxed {
                     objective: None, ..
                 }) => "no feasible re-solve".into(),
-                None if binds => "n/a (not a response limit)".into(),
+                None if binds && !matches!(c.kind, ConstraintKind::Response { .. }) => {
+                    "n/a (not a response limit)".into()
+                }
+                None if binds => "not re-solved (multiplier 0)".into(),
                 None => String::new(),
             },
         ]);
@@ -219,28 +230,56 @@ fn limit_text(kind: &ConstraintKind, limit: f64) -> String {
     }
 }
 
-/// The sentences of the answer: objective gain, what binds, what sits on a bound.
+/// The sentences of the answer: objective gain, what binds (or what cannot be met), what
+/// the as-built car already breaks, what sits on a bound.
 fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
     let best = r.best();
     let (a, b) = (r.as_built.objective.value, best.objective.value);
+    let feasible = best.feasible();
+    let at = if feasible {
+        "at the optimum"
+    } else {
+        "at the best design found, which does not meet every limit"
+    };
     let mut lines = vec![format!(
-        "Objective {} {obj_unit} as built → {} at the optimum ({}, {}).",
+        "Objective {} {obj_unit} as built → {} {at} ({}, {}).",
         sig(a, 4),
         sig(b, 4),
         change(a, b),
         db(a, b)
     )];
-    let binds: Vec<&str> = (0..r.problem.constraints.len())
-        .filter(|&i| binding(best, r.kkt.as_ref(), i))
-        .map(|i| r.problem.constraints[i].name.as_str())
-        .collect();
-    lines.push(if binds.is_empty() {
+    if let Some(text) = broken_as_built(r) {
+        lines.push(text);
+    }
+    let n = r.problem.constraints.len();
+    let names = |want: &dyn Fn(usize) -> bool| -> Vec<String> {
+        (0..n)
+            .filter(|&i| want(i))
+            .map(|i| r.problem.constraints[i].name.clone())
+            .collect()
+    };
+    let violated = names(&|i| limit_state(r, i) == LimitState::Violated);
+    if !violated.is_empty() {
+        lines.push(format!(
+            "Not met: {} — no design the search found meets every limit together (violated \
+             limits are not binding ones: the design is beyond them, not on them).",
+            violated.join(", ")
+        ));
+    }
+    if let Some(c) = &r.conflict {
+        lines.push(format!("{}.", upper_first(&conflict_text(r, c))));
+    }
+    let binds = names(&|i| active(r, i));
+    lines.push(if !binds.is_empty() {
+        format!(
+            "Binding: {} — the {} would improve if these were allowed to be worse.",
+            binds.join(", "),
+            if feasible { "optimum" } else { "design" }
+        )
+    } else if feasible {
         "No constraint binds: the optimum is limited by the variables' bounds alone.".into()
     } else {
-        format!(
-            "Binding: {} — the optimum would improve if these were allowed to be worse.",
-            binds.join(", ")
-        )
+        "No met constraint sits at its limit.".into()
     });
     let on_bound = |held: bool| -> Vec<String> {
         r.kkt
@@ -273,6 +312,90 @@ fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
         ));
     }
     lines
+}
+
+/// "the limits a and b cannot be met together: a at best 1.2 mm with the others held
+/// (limit 1 mm); …" — the smallest conflicting set of [`super::conflict`].
+pub fn conflict_text(r: &MountsRun, c: &super::conflict::Conflict) -> String {
+    let names: Vec<&str> = c
+        .members
+        .iter()
+        .map(|&i| r.problem.constraints[i].name.as_str())
+        .collect();
+    let head = if names.len() == 1 {
+        format!(
+            "the limit {} cannot be met by any design searched",
+            names[0]
+        )
+    } else {
+        format!(
+            "the limits {} cannot be met together (each can once the others are let go)",
+            names.join(", ")
+        )
+    };
+    let held = if names.len() == 1 {
+        "its best"
+    } else {
+        "at best with the others held"
+    };
+    let best: Vec<String> = c
+        .members
+        .iter()
+        .zip(&c.best_values)
+        .map(|(&i, v)| {
+            let con = &r.problem.constraints[i];
+            let unit = unit_after(&constraint_unit(r.study, &con.kind));
+            let limit = limit_of(&r.best().constraints[i]);
+            match v {
+                Some(v) => format!(
+                    "{} {held} {}{unit} against its limit {}{unit}",
+                    con.name,
+                    sig(*v, 4),
+                    sig(limit, 4)
+                ),
+                None => format!("{} (limit {}{unit})", con.name, sig(limit, 4)),
+            }
+        })
+        .collect();
+    format!("{head}: {}", best.join("; "))
+}
+
+fn upper_first(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or(String::new(), |f| f.to_uppercase().chain(c).collect())
+}
+
+/// "As built the car already breaks …": each limit the as-built design does not meet, with
+/// its value against the limit; `None` when it meets them all.
+fn broken_as_built(r: &MountsRun) -> Option<String> {
+    let broken: Vec<String> = r
+        .problem
+        .constraints
+        .iter()
+        .zip(&r.as_built.constraints)
+        .filter(|(_, c)| c.normalised > 1e-9)
+        .map(|(con, c)| {
+            let unit = unit_after(&constraint_unit(r.study, &con.kind));
+            format!(
+                "{} {}{unit} against its limit {}{unit}",
+                con.name,
+                sig(c.value, 4),
+                sig(limit_of(c), 4)
+            )
+        })
+        .collect();
+    (!broken.is_empty()).then(|| {
+        format!(
+            "As built the design already breaks {}: {}.",
+            if broken.len() == 1 {
+                "a limit"
+            } else {
+                "limits"
+            },
+            broken.join("; ")
+        )
+    })
 }
 
 /// What the pitch-plane model does not check, and the static sag it can compute: each
@@ -343,11 +466,17 @@ pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
     md.heading("Verdict: what the mounts, dampers and bushes should be, and what it costs");
     md.para(&summary(r, obj_unit).join(" "));
     md.table(&variables_table(r, obj_unit));
+    let design = if r.best().feasible() {
+        "the optimum"
+    } else {
+        "the best design found"
+    };
     md.para(&format!(
-        "Constraints at the as-built design and at the optimum (change in dB for responses: \
-         20 log10(optimum/as built)). A multiplier is the objective's local gain per unit of \
-         limit; the last column re-solves the problem with that limit {} % looser, from the \
-         optimum (one SLP run), rather than extrapolating the multiplier.",
+        "Constraints at the as-built design and at {design} (change in dB for responses: \
+         20 log10(new/as built)). A multiplier is the objective's local gain per unit of \
+         limit; the last column re-solves the problem with that limit {} % looser (the study's \
+         adaptive multi-start, started from the optimum and the main search's end points), \
+         rather than extrapolating the multiplier.",
         sig(100.0 * RELAXATION, 2)
     ));
     md.table(&constraints_table(r, obj_unit));
@@ -365,7 +494,7 @@ pub fn section(r: &MountsRun, obj_unit: &str, md: &mut Markdown) {
             })
             .collect();
         md.para(&format!(
-            "Decoupled estimates at the optimum (natural frequency, eqs 3.3; damping factor η = \
+            "Decoupled estimates at {design} (natural frequency, eqs 3.3; damping factor η = \
              c/c_c, eqs 3.4): {}.",
             e.join("; ")
         ));

@@ -174,6 +174,7 @@ pub(crate) struct MethodSpec {
     pub(crate) max_iterations: Option<Spanned<i64>>,
     pub(crate) seed: Option<Spanned<i64>>,
     pub(crate) starts: Option<Spanned<i64>>,
+    pub(crate) max_starts: Option<Spanned<i64>>,
     #[serde(default)]
     pub(crate) cross_checks: Vec<Spanned<AlgorithmSpec>>,
 }

@@ -11,7 +11,7 @@ use super::{span, Context, Result};
 use crate::optimise::problem::{
     Algorithm, Constraint, ConstraintKind, LimitBasis, Method, Objective, Problem, Target, Variable,
 };
-use crate::optimise::problem::{DEFAULT_STARTS, MAX_STARTS};
+use crate::optimise::problem::{DEFAULT_MAX_STARTS, DEFAULT_STARTS, MAX_STARTS};
 
 impl Context<'_> {
     fn target(&self, v: &VariableSpec, key: &str) -> Result<Target> {
@@ -274,6 +274,23 @@ impl Context<'_> {
                     }
                     None => DEFAULT_STARTS,
                 };
+                let max_starts = match &m.max_starts {
+                    Some(n) if (starts as i64..=MAX_STARTS as i64).contains(n.get_ref()) => {
+                        *n.get_ref() as usize
+                    }
+                    Some(n) => {
+                        return self.err(
+                            span(n),
+                            "method.max_starts",
+                            format!(
+                                "expected a budget of {starts} (the starts) to {MAX_STARTS} \
+                                 starts, found {}",
+                                n.get_ref()
+                            ),
+                        )
+                    }
+                    None => DEFAULT_MAX_STARTS.max(starts),
+                };
                 let cross_checks = m
                     .cross_checks
                     .iter()
@@ -285,6 +302,7 @@ impl Context<'_> {
                     max_iterations,
                     seed,
                     starts,
+                    max_starts,
                     cross_checks,
                 }
             }
@@ -294,6 +312,7 @@ impl Context<'_> {
                 max_iterations: 100,
                 seed: 1968,
                 starts: DEFAULT_STARTS,
+                max_starts: DEFAULT_MAX_STARTS,
                 cross_checks: Vec::new(),
             },
         })
