@@ -124,11 +124,15 @@ fn check(study_file: &str) {
     }
     assert!(checked > 0, "{study_file}: nothing active to check");
     assert!(
-        !run.stdout.lines().any(|l| l.contains("0 (slack)")
-            && problem.constraints.iter().any(|c| {
-                l.starts_with(&format!("{} ", c.name))
-                    && csv[&format!("{}.margin", c.name)].0.abs() <= 1e-9
-            })),
+        // The nominal optimum's table: the lines before its KKT residual.
+        !run.stdout
+            .lines()
+            .take_while(|l| !l.starts_with("KKT residual"))
+            .any(|l| l.contains("0 (slack)")
+                && problem.constraints.iter().any(|c| {
+                    l.starts_with(&format!("{} ", c.name))
+                        && csv[&format!("{}.margin", c.name)].0.abs() <= 1e-9
+                })),
         "an active constraint printed slack:\n{}",
         run.stdout
     );

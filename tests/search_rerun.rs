@@ -19,7 +19,7 @@ use shake::study::Study;
 /// The reported optimum's objective and whether it is feasible, and why the search stopped.
 fn optimum(s: &Study) -> (f64, bool, Stop) {
     let ev = Evaluator::new(s.design_space().expect("an optimisation"));
-    let ms = search(&ev, start_points(&ev)).unwrap_or_else(|e| panic!("{e}"));
+    let ms = search(&ev, start_points(&ev), true).unwrap_or_else(|e| panic!("{e}"));
     let best = &ms.best_outcome.best;
     (best.objective.value, best.feasible(), ms.stop)
 }
@@ -187,9 +187,11 @@ fn random_quarter_cars_relaxed_never_worse_tightened_never_better_and_seed_free(
                 &random_car(car, ratio, seed),
             ))
         };
-        let base = solve(0.9, 1968);
-        let (loose, tight) = (solve(0.9 * 1.1, 1968), solve(0.9 / 1.1, 1968));
-        let other_seed = solve(0.9, 11);
+        // As built meets a limit of 1.0 × as built: the base problem is feasible.
+        let base = solve(1.0, 1968);
+        assert!(base.1, "car {car}: {base:?}");
+        let (loose, tight) = (solve(1.1, 1968), solve(1.0 / 1.1, 1968));
+        let other_seed = solve(1.0, 11);
         if base.1 {
             assert!(loose.1, "car {car}: the looser problem must stay feasible");
             assert!(

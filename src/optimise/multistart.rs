@@ -12,8 +12,9 @@
 //!
 //! **Adaptive.** [`adaptive_multistart`] runs the given starts, then adds batches of
 //! space-filling starts (each batch a Latin hypercube of its own seed, the batches in a fixed
-//! order) until [`BASIN_QUORUM`] independent starts have reached the best basin or the
-//! budget of starts is spent, and says which ([`Stop`]). Each batch runs in parallel, the
+//! order) until [`BASIN_QUORUM`] independent starts have reached the best basin — and, when
+//! asked to confirm, a whole batch has found no better basin — or the budget of starts is
+//! spent, and says which ([`Stop`]). Each batch runs in parallel, the
 //! batches one after another: the answer is the same on any thread count.
 //!
 //! Latin hypercube (McKay, Beckman & Conover 1979): each axis cut into `count` equal strata,
@@ -204,6 +205,11 @@ pub struct Budget {
     pub batch: usize,
     /// Seed of the added batches' Latin hypercubes.
     pub seed: u64,
+    /// Stop only after a batch that found no better basin (at least one batch is added to
+    /// the given starts): a first batch can put its quorum in a poorer basin when the best
+    /// one draws few starts (the shake study with its noise limit at 1.1 × as built: 3 of 16
+    /// starts end at 2.7434, none at 1.590).
+    pub confirm: bool,
 }
 
 /// Solve from these starting points, then add space-filling ones until [`BASIN_QUORUM`]
@@ -225,12 +231,21 @@ where
     starts.truncate(budget.max_starts.max(1));
     let mut runs = run_starts(problem, solver, starts);
     let (mut added, mut round) = (0, 0u64);
+    let mut previous_best: Option<usize> = None;
     loop {
         round += 1;
         let ms = tally(problem, runs, Stop::Quorum)?;
-        if ms.in_best_basin >= BASIN_QUORUM {
+        let improved = previous_best.is_none_or(|p| {
+            let (Ok(now), Ok(before)) = (&ms.runs[ms.best].outcome, &ms.runs[p].outcome) else {
+                return true;
+            };
+            !same_basin(problem, &before.best, &now.best)
+        });
+        let confirmed = !budget.confirm || (round > 1 && !improved);
+        if ms.in_best_basin >= BASIN_QUORUM && confirmed {
             return Ok(ms);
         }
+        previous_best = Some(ms.best);
         let room = budget.max_starts.saturating_sub(ms.runs.len());
         if room == 0 {
             return Ok(MultiStart {

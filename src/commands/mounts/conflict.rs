@@ -109,7 +109,9 @@ fn feasible(
     warm: &[(StartKind, Vec<f64>)],
 ) -> Result<Option<Vec<f64>>, JobError> {
     let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, posed));
-    let best = super::run::search(&ev2, warm.to_vec())?.best_outcome.best;
+    let best = super::run::search(&ev2, warm.to_vec(), false)?
+        .best_outcome
+        .best;
     Ok(best
         .feasible()
         .then(|| best.constraints.iter().map(|c| c.value).collect()))

@@ -84,7 +84,9 @@ fn relaxation(
     *limit *= 1.0 + RELAXATION;
     let new_limit = *limit;
     let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, &relaxed));
-    let found = super::run::search(&ev2, warm.to_vec())?.best_outcome.best;
+    let found = super::run::search(&ev2, warm.to_vec(), false)?
+        .best_outcome
+        .best;
     Ok(Some(Relaxed {
         constraint: i,
         limit: new_limit,

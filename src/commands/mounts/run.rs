@@ -336,17 +336,20 @@ fn main_solver(
         method.max_starts,
         crate::optimise::multistart::BASIN_QUORUM
     ));
-    let ms = search(ev, start_points(ev))?;
+    let ms = search(ev, start_points(ev), true)?;
     let outcome = ms.best_outcome.clone();
     Ok((SolverRun { algorithm, outcome }, Some(ms)))
 }
 
 /// The study's adaptive multi-start from `starts` (unit cube) with its main solver (the SLP
-/// unless Nelder–Mead is asked for) and its `[method]` budget: the main job's search, and
-/// every re-solve's that must not report worse than the problem it loosens.
+/// unless Nelder–Mead is asked for) and its `[method]` budget: the main job's search
+/// (`confirm`: a batch that finds no better basin must follow the quorum), and every
+/// re-solve's that must not report worse than the problem it loosens (warm-started, no
+/// confirmation batch).
 pub fn search(
     ev: &Evaluator,
     starts: Vec<(StartKind, Vec<f64>)>,
+    confirm: bool,
 ) -> Result<MultiStart<Evaluation>, JobError> {
     let method = &ev.space.problem.method;
     // `starts = 1` asks for one local run: then nothing is added to the given starts.
@@ -358,6 +361,7 @@ pub fn search(
         },
         batch: method.starts,
         seed: method.seed,
+        confirm,
     };
     Ok(match method.algorithm {
         Algorithm::NelderMead => adaptive_multistart(
