@@ -231,12 +231,17 @@ fn no_feasible_design_is_exit_3_with_the_report_marked() {
         "2",
     );
     assert_eq!(code, Some(3), "{err}");
+    // Issue 19 item 4: the smallest set that cannot be met (here the travel limit alone),
+    // with its best value, never "the optimum".
     assert!(
-        err.contains("no feasible design") && err.contains("`travel`"),
+        err.contains("no feasible design: the limit travel cannot be met by any design searched"),
         "{err}"
     );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
-    assert!(report.contains("Goal not reached") && report.contains("best achievable value"));
+    assert!(
+        report.contains("Goal not reached") && report.contains("travel at best "),
+        "{report}"
+    );
     let optimum = std::fs::read_to_string(out.join("optimum.csv")).unwrap();
     assert!(optimum.contains("feasible,0,"));
 }

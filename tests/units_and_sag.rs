@@ -276,8 +276,18 @@ fn a_variable_on_a_bound_is_said_to_be_held_by_the_limits_or_pushed_by_the_objec
         .expect("eta's design-variables row");
     let slope: f64 = row.split('|').nth(7).unwrap().trim().parse().unwrap();
     assert_eq!(held, slope < 0.0, "{row}");
+    // Issue 19 item 3: the bound multiplier in the variable's own unit (eta's is 1, so
+    // "per unit"), not per unit-cube length.
+    let after = report
+        .split("bound multiplier ")
+        .nth(1)
+        .expect("a bound multiplier in the verdict");
+    let stated: String = after
+        .chars()
+        .take_while(|c| *c != ')' && *c != ',')
+        .collect();
     assert!(
-        report.contains("(in/s²)/lbf per unit-cube length"),
-        "bound multiplier unit"
+        stated.ends_with("(in/s²)/lbf per unit") && !stated.contains("unit-cube"),
+        "bound multiplier unit: {stated}"
     );
 }

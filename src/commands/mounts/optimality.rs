@@ -134,7 +134,7 @@ pub fn multiplier_text(r: &MountsRun, i: usize) -> String {
         LimitState::Slack => "0 (slack)".into(),
         LimitState::Violated => "violated (not met)".into(),
         LimitState::Active(None) => "active, n/a".into(),
-        LimitState::Active(Some(m)) if m == 0.0 => "active, multiplier 0".into(),
+        LimitState::Active(Some(0.0)) => "active, multiplier 0".into(),
         LimitState::Active(Some(m)) => sig(m, 3),
     }
 }

@@ -269,7 +269,15 @@ fn summary(r: &MountsRun, obj_unit: &str) -> Vec<String> {
     if let Some(c) = &r.conflict {
         lines.push(format!("{}.", upper_first(&conflict_text(r, c))));
     }
-    let binds = names(&|i| active(r, i));
+    let binds = names(&|i| active(r, i) && limit_state(r, i) != LimitState::Active(Some(0.0)));
+    let free = names(&|i| limit_state(r, i) == LimitState::Active(Some(0.0)));
+    if !free.is_empty() {
+        lines.push(format!(
+            "At the limit but priced at 0 (active, multiplier 0): {} — moving it alone buys \
+             nothing to first order.",
+            free.join(", ")
+        ));
+    }
     lines.push(if !binds.is_empty() {
         format!(
             "Binding: {} — the {} would improve if these were allowed to be worse.",
@@ -334,7 +342,7 @@ pub fn conflict_text(r: &MountsRun, c: &super::conflict::Conflict) -> String {
         )
     };
     let held = if names.len() == 1 {
-        "its best"
+        "at best"
     } else {
         "at best with the others held"
     };
