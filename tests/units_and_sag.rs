@@ -282,12 +282,11 @@ fn a_variable_on_a_bound_is_said_to_be_held_by_the_limits_or_pushed_by_the_objec
         .split("bound multiplier ")
         .nth(1)
         .expect("a bound multiplier in the verdict");
-    let stated: String = after
-        .chars()
-        .take_while(|c| *c != ')' && *c != ',')
-        .collect();
-    assert!(
-        stated.ends_with("(in/s²)/lbf per unit") && !stated.contains("unit-cube"),
-        "bound multiplier unit: {stated}"
+    let words: Vec<&str> = after.split_whitespace().take(4).collect();
+    assert_eq!(words.len(), 4, "{after}");
+    assert_eq!(
+        [words[1], words[2], words[3].trim_end_matches([')', ','])],
+        ["(in/s²)/lbf", "per", "unit"],
+        "bound multiplier unit: {words:?}"
     );
 }
