@@ -20,7 +20,7 @@ impl Stage for Quiet {
     fn stage(&mut self, _: &str) {}
 }
 
-/// The shipped shake study cut small (3 starts, 40 iterations, a 4-point front, 5 × 5
+/// The shipped shake study cut small (3 starts and a budget of 3, 40 iterations, a 4-point front, 5 × 5
 /// carpets) but with every stage the main job runs: multi-start, Nelder–Mead cross-check,
 /// relative limits (so the verdict's relaxed re-solves), two carpets sharing their designs
 /// and the front.
@@ -30,7 +30,7 @@ fn small_shake_study() -> Study {
     let text = replaced_once(
         &text,
         "cross_checks = [\"nelder-mead\"]",
-        "cross_checks = [\"nelder-mead\"]\nstarts = 3\nmax_iterations = 40",
+        "cross_checks = [\"nelder-mead\"]\nstarts = 3\nmax_starts = 3\nmax_iterations = 40",
     );
     let text = replaced_once(&text, "points = 25", "points = 4");
     let text = text.replace(
