@@ -11,6 +11,7 @@
 
 mod carpets;
 mod edges;
+pub mod conflict;
 mod front;
 mod optimality;
 mod plots;
