@@ -161,18 +161,19 @@ fn the_shake_noise_front_is_exact() {
         assert!(!bad.iter().any(|b| svg.contains(b)), "{f}");
     }
     let svg = std::fs::read_to_string(out.join("carpet.svg")).unwrap();
-    assert!(svg.contains("url(#hatch)") && svg.contains("other variables held at the optimum"));
+    assert!(svg.contains("url(#hatch)") && svg.contains("mode reoptimise"));
     assert!(std::fs::read_to_string(out.join("pareto.svg"))
         .unwrap()
         .contains("lower is better"));
-    // Two 41 × 41 carpets in carpet.csv; its last column names the unit of `shown_read`.
+    // Two 41 × 41 carpets in carpet.csv; `shown_unit` names the unit of `shown_read`.
     let mut r = csv::Reader::from_path(out.join("carpet.csv")).unwrap();
     let h: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
     assert_eq!(&h[..3], ["x", "y", "objective"]);
-    assert_eq!(h.last().map(String::as_str), Some("shown_unit"));
+    let unit = h.iter().position(|c| c == "shown_unit").unwrap();
+    assert_eq!(h[unit - 1], "shown_read");
     let units: Vec<String> = r
         .records()
-        .map(|rec| rec.unwrap().iter().next_back().unwrap().to_string())
+        .map(|rec| rec.unwrap()[unit].to_string())
         .collect();
     assert_eq!(units.len(), 2 * 41 * 41);
     assert_eq!(units[0], "(in/s²)/lbf");

@@ -4,7 +4,8 @@
 //! for the FRF problem in [`frf_problem`]), the [`Solver`] interface with its [`Termination`]
 //! ([`solver`]), the minimax SLP with clarabel subproblems ([`sqp`]), argmin's
 //! derivative-free solvers as cross-checks ([`derivative_free`]) and rayon sweeps — grid
-//! search, carpets, Pareto fronts ([`sweep`]).
+//! search, carpets, Pareto fronts ([`sweep`]), carpets whose cells are re-optimised
+//! ([`reoptimised_carpet`], on a problem with variables [`pinned`]).
 //!
 //! Layers: this module sits on `model` and `analysis` and knows nothing of study files; the
 //! study layer builds a [`Problem`] and a [`Baseline`], `commands::mounts` runs and renders.
@@ -75,9 +76,11 @@ pub mod frf_problem;
 pub mod front;
 pub mod kkt;
 pub mod multistart;
+pub mod pinned;
 pub mod powertrain;
 pub mod powertrain_robust;
 pub mod problem;
+pub mod reoptimised_carpet;
 pub mod robust;
 pub mod sensitivity;
 pub mod smooth;

@@ -283,7 +283,29 @@ pub struct Method {
     pub cross_checks: Vec<Algorithm>,
 }
 
-/// A carpet plot over two variables, the others held at the optimum.
+/// What a carpet does with the variables other than its two.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum CarpetMode {
+    /// Holds them at the optimum: a two-variable slice through it (`mode = "slice"`).
+    #[default]
+    Slice,
+    /// Optimises them at every cell, x and y pinned (`mode = "reoptimise"`): the best
+    /// objective achievable with each (x, y) and where a feasible design exists
+    /// ([`super::reoptimised_carpet`]).
+    Reoptimise,
+}
+
+impl CarpetMode {
+    /// Name as written in a study.
+    pub fn name(self) -> &'static str {
+        match self {
+            CarpetMode::Slice => "slice",
+            CarpetMode::Reoptimise => "reoptimise",
+        }
+    }
+}
+
+/// A carpet plot over two variables, the others held at the optimum or re-optimised.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Carpet {
     /// Variable on x.
@@ -294,6 +316,8 @@ pub struct Carpet {
     pub resolution: usize,
     /// The measure drawn, when not the objective.
     pub shows: Option<Measure>,
+    /// Slice or re-optimised cells.
+    pub mode: CarpetMode,
 }
 
 /// A measure with the name it has on a front's axis and in pareto.csv.

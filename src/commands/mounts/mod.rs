@@ -9,6 +9,7 @@
 //! `analysis`; [`render`] and [`plots`] turn it into files; [`quantities`] names its values
 //! for the seeds.
 
+mod carpet_views;
 mod carpets;
 mod front;
 mod optimality;

@@ -1,13 +1,13 @@
 //! The carpets and the exact front of `optimise mounts` as files: carpet.csv, carpet.svg
-//! (carpet_2.svg … for further carpets), pareto.csv, pareto.svg and their report sections.
+//! (carpet_2.svg …, written by [`super::carpet_views`]), pareto.csv, pareto.svg and their
+//! report sections.
 //! Formatting only: nothing here calls into `optimise`.
 //!
 //! Neighbours: values from [`super::carpets`] and [`super::front`]; drawn with
 //! `report::carpet` and `report::front_plot`.
 
 use crate::model::{response_unit_under, LoadPoint};
-use crate::optimise::problem::{Measure, MeasureKind};
-use crate::report::carpet::{render_carpet, CarpetAxis, CarpetLimit, CarpetPlot};
+use crate::optimise::problem::{CarpetMode, Measure, MeasureKind};
 use crate::report::front_plot::{render_front, FrontPlot};
 use crate::report::markdown::Markdown;
 use crate::report::table::{num, sig, Table};
@@ -15,10 +15,11 @@ use crate::report::Artifacts;
 use crate::study::Study;
 
 use super::super::JobError;
+use super::carpet_views;
 use super::front::PlanePoint;
-use super::optimality::{amplitude_unit, constraint_unit};
-use super::run::{CarpetRun, FrontRun, MountsRun};
-use crate::report::table::{labelled, plain, unit_after};
+use super::optimality::amplitude_unit;
+use super::run::{FrontRun, MountsRun};
+use crate::report::table::{plain, unit_after};
 
 /// A measure's unit: per unit of its load case's force at the reference frequency (or of its
 /// road displacement).
@@ -114,7 +115,7 @@ pub fn measure_reading(study: &Study, m: &Measure) -> Reading {
 }
 
 /// "peak of body_z over 10–20 Hz".
-fn measure_text(study: &Study, m: &Measure) -> String {
+pub(super) fn measure_text(study: &Study, m: &Measure) -> String {
     let kind = match m.kind {
         MeasureKind::Peak => "peak",
         MeasureKind::Rms => "RMS",
@@ -137,7 +138,7 @@ pub fn carpets_and_front(
     md: &mut Markdown,
 ) -> Result<(), JobError> {
     if !r.carpets.is_empty() {
-        out.file("carpet.csv", carpet_csv(r).to_csv());
+        out.file("carpet.csv", carpet_views::carpet_csv(r).to_csv());
         md.heading("Carpets");
     }
     for (k, c) in r.carpets.iter().enumerate() {
@@ -146,138 +147,16 @@ pub fn carpets_and_front(
         } else {
             format!("carpet_{}.svg", k + 1)
         };
-        out.file(name.clone(), carpet_svg(r, c)?);
+        out.file(name.clone(), carpet_views::carpet_svg(r, c)?);
         md.image(&format!("carpet {}", k + 1), &name);
+        if c.spec.mode == CarpetMode::Reoptimise {
+            md.para(&carpet_views::reoptimised_text(r, c));
+        }
     }
     if let Some(f) = &r.pareto {
         front_files(r, f, out, md)?;
     }
     Ok(())
-}
-
-fn carpet_csv(r: &MountsRun) -> Table {
-    let mut header: Vec<String> = vec!["x".into(), "y".into(), "objective".into()];
-    header.extend(r.problem.constraints.iter().map(|k| k.name.clone()));
-    header.extend(["feasible", "carpet", "shown", "shown_read", "shown_unit"].map(String::from));
-    let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
-    let mut t = Table::new(&h);
-    for (k, c) in r.carpets.iter().enumerate() {
-        let measure = shown_measure(r, c);
-        let reading = measure_reading(r.study, measure);
-        let unit = reading.header(r.study, measure);
-        for (e, v) in c.evaluations.iter().zip(&c.shown) {
-            let mut row = vec![
-                num(e.x[c.spec.x]),
-                num(e.x[c.spec.y]),
-                num(e.objective.value),
-            ];
-            row.extend(e.constraints.iter().map(|k| num(k.value)));
-            row.push(if e.feasible() { "1" } else { "0" }.into());
-            row.push((k + 1).to_string());
-            row.push(num(*v));
-            row.push(num(v * reading.scale));
-            row.push(unit.clone());
-            t.push(row);
-        }
-    }
-    t
-}
-
-/// The measure carpet `c` draws: its `of`, else the objective.
-fn shown_measure<'a>(r: &'a MountsRun, c: &'a CarpetRun) -> &'a Measure {
-    c.spec
-        .shows
-        .as_ref()
-        .unwrap_or(&r.problem.objective.measure)
-}
-
-fn carpet_svg(r: &MountsRun, c: &CarpetRun) -> Result<String, JobError> {
-    let study = r.study;
-    let (sx, sy) = (c.spec.x, c.spec.y);
-    let axis = |i: usize| {
-        let v = &r.problem.variables[i];
-        CarpetAxis {
-            label: labelled(&v.name, &v.unit),
-            lower: v.lower,
-            upper: v.upper,
-            log: v.log,
-        }
-    };
-    let (ax, ay) = (axis(sx), axis(sy));
-    let measure = shown_measure(r, c);
-    let reading = measure_reading(study, measure);
-    let value_label = format!(
-        "{} ({})",
-        study.outputs[measure.output].name,
-        reading.label()
-    );
-    let values: Vec<f64> = c.shown.iter().map(|v| v * reading.scale).collect();
-    let limits: Vec<CarpetLimit> = r
-        .problem
-        .constraints
-        .iter()
-        .enumerate()
-        .map(|(i, k)| {
-            let first = &c.evaluations[0].constraints[i];
-            CarpetLimit {
-                label: format!(
-                    "{} ≤ {} {}",
-                    k.name,
-                    sig(first.value + first.margin, 3),
-                    constraint_unit(study, &k.kind)
-                ),
-                normalised: c
-                    .evaluations
-                    .iter()
-                    .map(|e| e.constraints[i].normalised)
-                    .collect(),
-            }
-        })
-        .collect();
-    let held: Vec<String> = r
-        .problem
-        .variables
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| *i != sx && *i != sy)
-        .map(|(i, v)| {
-            format!(
-                "{} = {}{}",
-                v.name,
-                sig(c.held_at[i], 4),
-                unit_after(&v.unit)
-            )
-        })
-        .collect();
-    let caption = if held.is_empty() {
-        "no other variables".to_string()
-    } else {
-        format!("other variables held at the optimum: {}", held.join(", "))
-    };
-    let title = format!(
-        "{}: {} over {} × {}",
-        study.name,
-        measure_text(study, measure),
-        r.problem.variables[sx].name,
-        r.problem.variables[sy].name
-    );
-    let markers = vec![(
-        c.as_built_unit.0,
-        c.as_built_unit.1,
-        study.as_built_label.clone(),
-    )];
-    Ok(render_carpet(&CarpetPlot {
-        title: &title,
-        caption: &caption,
-        x: &ax,
-        y: &ay,
-        value_label: &value_label,
-        resolution: c.spec.resolution,
-        values: &values,
-        limits: &limits,
-        optimum: c.optimum_unit,
-        markers: &markers,
-    })?)
 }
 
 /// The front as the report reads it: each measure times its [`Reading::scale`] (the

@@ -178,7 +178,8 @@ pub(crate) struct MethodSpec {
     pub(crate) cross_checks: Vec<Spanned<AlgorithmSpec>>,
 }
 
-/// One `[[carpet]]`: a measure over two variables, the others held at the optimum.
+/// One `[[carpet]]`: a measure over two variables, the others held at the optimum or
+/// re-optimised.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct CarpetSpec {
@@ -187,6 +188,8 @@ pub(crate) struct CarpetSpec {
     pub(crate) resolution: Option<Spanned<i64>>,
     /// The measure drawn (default: the objective).
     pub(crate) of: Option<MeasureSpec>,
+    /// `"slice"` (default: the other variables held at the optimum) or `"reoptimise"`.
+    pub(crate) mode: Option<Spanned<String>>,
 }
 
 /// `[pareto]`: the exact front of two named measures.

@@ -1,5 +1,5 @@
 //! Validation of the optimisation's views of the design space: `[[carpet]]` (a measure over
-//! two variables) and `[pareto]` (the exact front of two named measures), each error at the
+//! two variables, the others held or re-optimised) and `[pareto]` (the exact front of two named measures), each error at the
 //! offending value's line:column. Limits are in `docs/limits.md`.
 //!
 //! Neighbours: called from `super::validate`; measures through `super::measure`.
@@ -8,7 +8,7 @@ use toml::Spanned;
 
 use super::schema::{CarpetSpec, MeasureSpec, RawOptimisation};
 use super::{span, Context, Result};
-use crate::optimise::problem::{Carpet, NamedMeasure, Pareto, Variable};
+use crate::optimise::problem::{Carpet, CarpetMode, NamedMeasure, Pareto, Variable};
 
 /// Default points per carpet axis (issue 11: 41 × 41).
 pub const DEFAULT_RESOLUTION: usize = 41;
@@ -57,12 +57,44 @@ impl Context<'_> {
             c.of.as_ref()
                 .map(|m| self.measure(m, &format!("{key}.of")))
                 .transpose()?;
+        let mode = self.carpet_mode(c, &key, variables.len())?;
         Ok(Carpet {
             x,
             y,
             resolution,
             shows,
+            mode,
         })
+    }
+
+    /// `mode`: a known name, and `"reoptimise"` only with a variable besides x and y.
+    fn carpet_mode(&self, c: &CarpetSpec, key: &str, variables: usize) -> Result<CarpetMode> {
+        let Some(m) = &c.mode else {
+            return Ok(CarpetMode::Slice);
+        };
+        let key = format!("{key}.mode");
+        let mode = match m.get_ref().as_str() {
+            "slice" => CarpetMode::Slice,
+            "reoptimise" => CarpetMode::Reoptimise,
+            other => {
+                return self.err(
+                    span(m),
+                    &key,
+                    format!("expected \"slice\" or \"reoptimise\", found \"{other}\""),
+                )
+            }
+        };
+        if mode == CarpetMode::Reoptimise && variables <= 2 {
+            return self.err(
+                span(m),
+                &key,
+                format!(
+                    "expected a variable besides x and y to re-optimise at each point, found only \
+                     the carpet's two of {variables} [[variables]] (use mode = \"slice\")"
+                ),
+            );
+        }
+        Ok(mode)
     }
 
     pub(super) fn carpets(
@@ -81,8 +113,8 @@ impl Context<'_> {
         for (i, c) in raw.carpets.iter().enumerate() {
             let carpet = self.carpet(c, i, variables)?;
             if let Some(j) = out.iter().position(|o| {
-                (o.x, o.y, &o.shows) == (carpet.x, carpet.y, &carpet.shows)
-                    || (o.y, o.x, &o.shows) == (carpet.x, carpet.y, &carpet.shows)
+                let same = (&o.shows, o.mode) == (&carpet.shows, carpet.mode);
+                same && ((o.x, o.y) == (carpet.x, carpet.y) || (o.y, o.x) == (carpet.x, carpet.y))
             }) {
                 return self.err(
                     span(&c.x),
