@@ -38,15 +38,17 @@ fn shipped() -> String {
     std::fs::read_to_string(studies().join(SHAKE)).unwrap()
 }
 
-/// The shipped shake study without its front and cross-check, 4 starts, both carpets at
-/// `resolution` points per axis: the optimum and the carpets, quicker.
+/// The shipped shake study without its front and cross-check, both carpets at `resolution`
+/// points per axis: the optimum and the carpets, quicker. The study's own 16 starts: with 4
+/// the multi-start stops in a worse basin (2.983 against 2.696) and a re-optimised point
+/// finds a better feasible design (2.849) than the reported optimum.
 fn small_text(resolution: usize) -> String {
     let text = shipped();
     let text = &text[..text.find("[pareto]").expect("the study's [pareto]")];
     let text = replaced_once(
         text,
         "cross_checks = [\"nelder-mead\"]",
-        "cross_checks = []\nstarts = 4",
+        "cross_checks = []",
     );
     let with = format!("mode = \"reoptimise\"\nresolution = {resolution}\n");
     assert_eq!(text.matches("mode = \"reoptimise\"\n").count(), 2);
@@ -87,7 +89,11 @@ fn reoptimised_points_beat_the_slice_and_give_the_optimum_back() {
     let mut slice_feasible = 0;
     for (k, (cell, (plain, _))) in carpet.evaluations.iter().zip(&slice).enumerate() {
         // The same (x, y) at each point, only the other variables differ.
-        assert_eq!((cell.x[x], cell.x[y]), (plain.x[x], plain.x[y]), "point {k}");
+        assert_eq!(
+            (cell.x[x], cell.x[y]),
+            (plain.x[x], plain.x[y]),
+            "point {k}"
+        );
         if plain.feasible() {
             slice_feasible += 1;
             assert!(cell.feasible(), "point {k}: the slice is feasible there");
@@ -196,7 +202,10 @@ fn the_shipped_carpets_show_a_feasible_region() {
         assert!(count > 0, "carpet {k}: no feasible point");
     }
     let svg = std::fs::read_to_string(out.join("carpet.svg")).unwrap();
-    assert!(svg.contains("mode reoptimise"), "the caption names the mode");
+    assert!(
+        svg.contains("mode reoptimise"),
+        "the caption names the mode"
+    );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("points have a feasible design"), "{report}");
 }

@@ -205,7 +205,8 @@ fn a_measure_under_a_named_load_case_reads_in_the_constraints_unit_everywhere() 
     let unit = header.split(',').position(|h| h == "shown_unit").unwrap();
     for l in csv.lines().skip(1) {
         let c: Vec<&str> = l.split(',').collect();
-        let (shown, read): (f64, f64) = (c[unit - 2].parse().unwrap(), c[unit - 1].parse().unwrap());
+        let (shown, read): (f64, f64) =
+            (c[unit - 2].parse().unwrap(), c[unit - 1].parse().unwrap());
         assert!((read - 124.0 * shown).abs() <= 1e-12 * read.abs(), "{l}");
         assert_eq!(c[unit], "lbf under secondary");
     }

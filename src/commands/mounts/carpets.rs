@@ -155,7 +155,10 @@ fn reoptimised(
         })
         .collect();
     let values = if shows.is_empty() {
-        cells.into_iter().map(|cell| (cell.design, Vec::new())).collect()
+        cells
+            .into_iter()
+            .map(|cell| (cell.design, Vec::new()))
+            .collect()
     } else {
         cells
             .par_iter()
