@@ -123,6 +123,9 @@ fn carpet_run(
     }
 }
 
+/// A design and the `shows` measures at it.
+type Measured = (Evaluation, Vec<MeasureValue>);
+
 /// Trust-radius tolerance of a re-optimised cell's SLP (unit-cube units), when the study's
 /// is finer: a carpet is read to a contour band, not to the optimum's digits.
 pub const CELL_TOLERANCE: f64 = 1e-3;
@@ -139,7 +142,7 @@ fn reoptimised(
     c: &Carpet,
     best: &Evaluation,
     shows: &[Measure],
-) -> Result<(Vec<(Evaluation, Vec<MeasureValue>)>, Vec<CellSolve>), JobError> {
+) -> Result<(Vec<Measured>, Vec<CellSolve>), JobError> {
     let method = &ev.space.problem.method;
     let slp = Slp {
         tolerance: method.tolerance.max(CELL_TOLERANCE),
