@@ -357,7 +357,6 @@ where
                 .evaluate_unit(&start)
                 .and_then(|d| solver.minimise(problem, &d, &mut NoProgress))
                 .map_err(|e| e.to_string());
-            done();
             StartRun {
                 kind,
                 start,

@@ -11,8 +11,8 @@
 
 mod carpet_views;
 mod carpets;
-mod edges;
 pub mod conflict;
+mod edges;
 mod front;
 mod optimality;
 mod plots;
