@@ -89,7 +89,7 @@ fn an_over_long_output_name_is_refused_before_any_file_is_written() {
         "250-character output name",
         &args,
         &out,
-        &["outputs", "at most 64"],
+        &["outputs", "1 to 64 characters"],
     );
 }
 

@@ -131,8 +131,10 @@ fn a_bushed_damper_force_gradient_matches_finite_differences() {
     assert!(r.points.iter().all(|p| (20.0..=166.67).contains(&p.0)));
 }
 
-/// One mass m on a spring k, undamped. Objective: its displacement per unit force under
-/// `[excitation]` over 0.5–2 Hz, 1/(k − mω²) at 2 Hz, falls as k rises. Constraint: the force
+/// One mass m on a spring k, undamped. Objective: the r.m.s. over 0.5–2 Hz of its displacement
+/// per unit force under `[excitation]`, 1/(k − mω²) below resonance, which falls as k rises (an
+/// r.m.s., not a peak: the band's maximum is its upper edge on the slope below the resonance,
+/// which a peak objective refuses as no peak to report, issue 19). Constraint: the force
 /// it passes to ground under a secondary force of amplitude (f/20)² over the order's band
 /// 20–83 Hz, k(ω/ω_r)²/(mω² − k), largest at the band's lower edge (it falls with f above
 /// resonance) — so the optimum is the k at which that edge value meets the limit L:
@@ -187,6 +189,7 @@ start = 2000
 [objective]
 output = "x"
 band_hz = [0.5, 2]
+measure = "rms"
 
 [[constraints]]
 name = "noise"

@@ -58,10 +58,18 @@ fn assert_drawable(what: &str, out: &std::path::Path) {
 
 #[test]
 fn a_near_massless_powertrain_draws_its_placement_chart_with_round_ticks() {
+    // The inertias scale with the mass (by 1e-12/1.01) so that the six DOFs' own
+    // frequencies keep the shipped study's spread: a light mass with the shipped inertias is
+    // refused at `powertrain.inertia` (the DOF-spread limit), and this test is of the chart.
     let text = replaced_once(
         STUDY,
         "mass = 1.01                          # m1, Table 3.1 (390 lb)",
         "mass = 1e-12",
+    );
+    let text = replaced_once(
+        &text,
+        "inertia = { xx = 25, yy = 140, zz = 130, xz = 6 }",
+        "inertia = { xx = 2.4752475e-11, yy = 1.3861386e-10, zz = 1.2871287e-10, xz = 5.9405941e-12 }",
     );
     let (cli, out) = run("output_limits_light", &text);
     assert_eq!(cli.code, 0, "{}", cli.stderr);

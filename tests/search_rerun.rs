@@ -11,7 +11,8 @@ use std::path::Path;
 
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
-use shake::commands::mounts_run::{search, start_points};
+use shake::commands::mounts_run::start_points;
+use shake::commands::mounts_search::search;
 use shake::optimise::multistart::Stop;
 use shake::optimise::Evaluator;
 use shake::study::Study;

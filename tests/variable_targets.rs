@@ -18,6 +18,7 @@ use shake::model::{Attachment, BodyKind, DampingCase, Network};
 use shake::optimise::evaluate::Evaluator;
 use shake::optimise::problem::{MeasureKind, ParameterPath, Target, Variable};
 use shake::study::Study;
+use shake::units::UnitSystem;
 
 /// Every variable target the study's network, design case and estimates admit, one
 /// connector, body or estimate at a time.
@@ -187,9 +188,20 @@ fn every_target_at_its_as_built_value_is_the_study_as_written() {
         let n = check_study(&path.display().to_string(), &study);
         with_objective += usize::from(n > 0);
     }
+    // Every pitch-plane template in both unit systems (the powertrain template is
+    // `optimise powertrain`'s file, with no pitch-plane variables).
     for t in Template::ALL {
-        let study = Study::from_str(Path::new("template.toml"), t.text()).unwrap();
-        assert!(check_study(t.source(), &study) > 0, "{}", t.source());
+        if t == Template::Powertrain {
+            continue;
+        }
+        for units in [UnitSystem::Imperial, UnitSystem::Si] {
+            let study = Study::from_str(Path::new("template.toml"), t.text_in(units)).unwrap();
+            assert!(
+                check_study(t.source(), &study) > 0,
+                "{} {units:?}",
+                t.source()
+            );
+        }
     }
     assert!(
         with_objective >= 5,

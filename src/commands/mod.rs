@@ -30,6 +30,7 @@ pub use identify::{identify, IdentifyOptions, ResponseColumn};
 pub use modes::modes;
 pub use mounts::mounts;
 pub use mounts::run as mounts_run;
+pub use mounts::search as mounts_search;
 pub use powertrain::powertrain;
 pub use simulate::{quantity_unit, refuse_simulate_load_case, simulate, SimulateOptions};
 pub use summary::{quantities, summary};

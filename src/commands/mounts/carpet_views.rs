@@ -10,9 +10,9 @@ use crate::report::carpet::{render_carpet, CarpetAxis, CarpetLimit, CarpetPlot};
 use crate::report::table::{labelled, num, sig, unit_after, Table};
 
 use super::super::JobError;
+use super::measure_words::{measure_reading, measure_text, measure_unit};
 use super::optimality::constraint_unit;
 use super::run::{CarpetRun, MountsRun};
-use super::views::{measure_reading, measure_text, measure_unit};
 
 /// carpet.csv: the contract's columns, then the carpet's number and what it draws, its mode,
 /// every variable's value at the cell (held, or re-optimised) and, for re-optimised cells,

@@ -4,7 +4,7 @@
 //!
 //! The set: subsets of the constraints by increasing size (up to [`MAX_CONFLICT`]), each
 //! containing a limit the best design violates, each posed alone (the objective kept) and
-//! searched with the study's adaptive multi-start ([`super::run::search`]) from the run's
+//! searched with the study's adaptive multi-start ([`super::search::search`]) from the run's
 //! warm starts; the first subset with no feasible design is the conflict. Every smaller
 //! subset was met, so each member can be met once the others are let go.
 //!
@@ -109,7 +109,7 @@ fn feasible(
     warm: &[(StartKind, Vec<f64>)],
 ) -> Result<Option<Vec<f64>>, JobError> {
     let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, posed));
-    let best = super::run::search(&ev2, warm.to_vec(), false)?
+    let best = super::search::search(&ev2, warm.to_vec(), false)?
         .best_outcome
         .best;
     Ok(best

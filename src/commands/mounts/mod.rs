@@ -14,6 +14,8 @@ mod carpets;
 pub mod conflict;
 mod edges;
 mod front;
+mod limit_state;
+mod measure_words;
 mod optimality;
 mod plots;
 mod quantities;
@@ -23,6 +25,7 @@ pub mod robust;
 mod robust_optimality;
 pub mod run;
 mod sag;
+pub mod search;
 pub mod verdict;
 mod views;
 

@@ -12,6 +12,7 @@ use crate::report::markdown::Markdown;
 use crate::report::table::{dimensionless, num, sig, unit_cell, Table};
 use crate::study::Study;
 
+pub use super::limit_state::{state_of, LimitState};
 use super::run::MountsRun;
 
 /// The unit of a constraint's value.
@@ -85,39 +86,9 @@ pub fn multiplier(r: &MountsRun, i: usize) -> Option<f64> {
     Some(k.constraint_multipliers[i] / limit.max(f64::MIN_POSITIVE))
 }
 
-/// A constraint within this of its limit (normalised, g ≥ −ACTIVE_TOLERANCE) is active: the
-/// SLP stops within its trust-radius tolerance of a limit, not on it (1.5e-6 on an SI car's
-/// 1.5 mm travel limit with the default tolerance), and the multiplier LP prices it.
-pub const ACTIVE_TOLERANCE: f64 = 1e-5;
-
-/// A constraint's state at the reported design: the one view that stdout, report.md,
-/// optimum.csv and the verdict print.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum LimitState {
-    /// Room to its limit: multiplier zero by complementary slackness.
-    Slack,
-    /// At its limit, with its multiplier (objective units per unit of the constraint's
-    /// quantity; `None` without a KKT solution).
-    Active(Option<f64>),
-    /// Beyond its limit: the design does not meet it.
-    Violated,
-}
-
 /// Constraint `i`'s state at the reported design.
 pub fn limit_state(r: &MountsRun, i: usize) -> LimitState {
     state_of(&r.best().constraints[i], multiplier(r, i))
-}
-
-/// A constraint value's state, with its multiplier (if known): violated beyond the
-/// feasibility test's 10⁻⁹, active within [`ACTIVE_TOLERANCE`] of its limit, else slack.
-pub fn state_of(c: &ConstraintValue, multiplier: Option<f64>) -> LimitState {
-    if c.normalised > 1e-9 {
-        LimitState::Violated
-    } else if c.normalised >= -ACTIVE_TOLERANCE {
-        LimitState::Active(multiplier.map(|m| m.max(0.0)))
-    } else {
-        LimitState::Slack
-    }
 }
 
 /// True when constraint `i` is at its limit at the reported design.

@@ -1,6 +1,6 @@
 //! The binding limits of an optimum relaxed 10 % and re-solved, for the verdict
 //! ([`super::verdict`]); run in the job's run stage. Each re-solve is the study's adaptive
-//! multi-start ([`super::run::search`]) started from the optimum and the main multi-start's
+//! multi-start ([`super::search::search`]) started from the optimum and the main multi-start's
 //! distinct end points (then space-filling starts while its best basin lacks a quorum): the
 //! optimum is feasible for the looser problem and is one of the starts, so a looser limit
 //! can never report a worse objective than the tighter one.
@@ -38,13 +38,13 @@ pub fn wanted(problem: &Problem) -> bool {
         .any(|c| matches!(c.kind, ConstraintKind::Response { .. }))
 }
 
-/// A constraint is worth relaxing when it is active ([`super::optimality::state_of`]: at its
+/// A constraint is worth relaxing when it is active ([`super::limit_state::state_of`]: at its
 /// limit, not beyond it) with a positive multiplier.
 pub fn binding(best: &Evaluation, kkt: Option<&Kkt>, i: usize) -> bool {
     let m = kkt.map(|k| k.constraint_multipliers[i]);
     matches!(
-        super::optimality::state_of(&best.constraints[i], m),
-        super::optimality::LimitState::Active(Some(m)) if m > 0.0
+        super::limit_state::state_of(&best.constraints[i], m),
+        super::limit_state::LimitState::Active(Some(m)) if m > 0.0
     )
 }
 
@@ -84,7 +84,7 @@ fn relaxation(
     *limit *= 1.0 + RELAXATION;
     let new_limit = *limit;
     let ev2 = Evaluator::new(DesignSpace::new(ev.space.baseline, &relaxed));
-    let found = super::run::search(&ev2, warm.to_vec(), false)?
+    let found = super::search::search(&ev2, warm.to_vec(), false)?
         .best_outcome
         .best;
     Ok(Some(Relaxed {
