@@ -50,10 +50,8 @@ impl Progress for Bar {
     }
 }
 
-/// The spinner's line; [`COUNTED`] while a stage counts its steps.
+/// The spinner's line.
 const SPINNER: &str = "{spinner} {msg} [{elapsed}]";
-/// The line of a counted stage: steps done of all.
-const COUNTED: &str = "{spinner} {msg}: {pos}/{len} done [{elapsed}]";
 
 fn style(template: &str) -> ProgressStyle {
     ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_spinner())
@@ -63,15 +61,6 @@ impl run::Stage for Bar {
     fn stage(&mut self, what: &str) {
         self.0.set_style(style(SPINNER));
         self.0.set_message(what.to_string());
-    }
-
-    fn counted(&mut self, what: &str, total: usize) -> Box<dyn Fn() + Send + Sync> {
-        self.0.set_style(style(COUNTED));
-        self.0.set_length(total as u64);
-        self.0.set_position(0);
-        self.0.set_message(what.to_string());
-        let bar = self.0.clone();
-        Box::new(move || bar.inc(1))
     }
 }
 

@@ -111,13 +111,6 @@ impl MountsRun<'_> {
 pub trait Stage: Progress + Send {
     /// A stage of the run begins.
     fn stage(&mut self, what: &str);
-
-    /// A stage of `total` independent steps begins; the returned counter (called from any
-    /// thread) marks one step done. By default nothing is counted.
-    fn counted(&mut self, what: &str, _total: usize) -> Box<dyn Fn() + Send + Sync> {
-        self.stage(what);
-        Box::new(|| {})
-    }
 }
 
 /// Run the job's computations on `problem`.
